@@ -1,7 +1,7 @@
 //! Command implementations behind `main.rs`: each returns an [`Exit`] so errors map to exit codes.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::driveline::configs;
 use crate::driveline::gearsets::RavRatios;
@@ -396,11 +396,12 @@ pub fn record(
         println!("{v}");
     } else if !quiet {
         print!("{}", format_summary(&result.summary));
+        let seg = &replay.segments[0];
         eprintln!(
             "recorded {} ({} command changes, {} samples)",
             file.display(),
-            replay.commands.len(),
-            replay.samples.len()
+            seg.commands.len(),
+            seg.samples.len()
         );
     }
     Ok(())
@@ -413,14 +414,18 @@ fn read_replay(file: &Path) -> Result<crate::replay::Replay, Exit> {
 /// `tvdsim replay verify FILE`.
 pub fn replay_verify(file: &Path) -> Result<(), Exit> {
     let replay = read_replay(file)?;
-    let (_, samples) = crate::replay::verify::resimulate(&replay)?;
+    let samples: Vec<_> = crate::replay::verify::resimulate(&replay)?
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
     match crate::replay::verify::first_divergence(&replay, &samples) {
         None => {
             println!(
-                "{}: re-simulates bit for bit ({} samples compared, recorded by tvdsim {})",
+                "{}: re-simulates bit for bit ({} segment(s), {} samples compared, recorded by tvdsim {})",
                 file.display(),
                 samples.len(),
-                replay.header.tool_version
+                samples.iter().map(Vec::len).sum::<usize>(),
+                replay.tool_version
             );
             Ok(())
         }
@@ -428,19 +433,40 @@ pub fn replay_verify(file: &Path) -> Result<(), Exit> {
     }
 }
 
-/// `tvdsim replay export FILE --csv OUT`.
+/// The CSV file of segment `k` (0-based): `OUT` for the first, `OUT` with `-segN` before the
+/// extension for the others, since each segment may be a different driveline with other columns.
+pub fn segment_csv_path(out: &Path, k: usize) -> PathBuf {
+    if k == 0 {
+        return out.to_path_buf();
+    }
+    let stem = out.file_stem().unwrap_or_default().to_string_lossy();
+    let ext = out
+        .extension()
+        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
+    out.with_file_name(format!("{stem}-seg{}{ext}", k + 1))
+}
+
+/// `tvdsim replay export FILE --csv OUT`: the same columns as `tvdsim run`, one file per segment.
 pub fn replay_export(file: &Path, csv_path: &Path) -> Result<(), Exit> {
     let replay = read_replay(file)?;
-    let (result, _) = crate::replay::verify::resimulate(&replay)?;
-    let io = |e: std::io::Error| Exit::Failure(format!("{}: {e}", csv_path.display()));
-    let out = std::fs::File::create(csv_path).map_err(io)?;
-    crate::sim::csv_out::write_csv(
-        std::io::BufWriter::new(out),
-        &result.shaft_names,
-        &result.actuator_names,
-        &result.history,
-    )
-    .map_err(|e| Exit::Failure(format!("{}: {e}", csv_path.display())))?;
-    eprintln!("wrote {}", csv_path.display());
+    let runs = crate::replay::verify::resimulate(&replay)?;
+    for (k, (result, _)) in runs.iter().enumerate() {
+        let path = segment_csv_path(csv_path, k);
+        let io = |e: std::io::Error| Exit::Failure(format!("{}: {e}", path.display()));
+        let out = std::fs::File::create(&path).map_err(io)?;
+        crate::sim::csv_out::write_csv(
+            std::io::BufWriter::new(out),
+            &result.shaft_names,
+            &result.actuator_names,
+            &result.history,
+        )
+        .map_err(|e| Exit::Failure(format!("{}: {e}", path.display())))?;
+        eprintln!(
+            "wrote {} (segment {}: {})",
+            path.display(),
+            k + 1,
+            replay.segments[k].header.cause.describe()
+        );
+    }
     Ok(())
 }

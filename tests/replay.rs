@@ -38,15 +38,18 @@ fn small_replay_bytes() -> Vec<u8> {
 #[test]
 fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
     let (result, replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
-    assert!(replay.commands.len() >= 3, "{:?}", replay.commands);
-    assert!(!replay.samples.is_empty());
+    assert_eq!(replay.segments.len(), 1);
+    let seg = &replay.segments[0];
+    assert!(seg.commands.len() >= 3, "{:?}", seg.commands);
+    assert!(!seg.samples.is_empty());
     let back = Replay::from_bytes(&replay.to_bytes(), Path::new("mem")).unwrap();
     assert!(
         back == replay,
         "the replay must survive its own bytes exactly"
     );
-    let (again, samples) = resimulate(&back).unwrap();
-    assert_eq!(first_divergence(&back, &samples), None);
+    let mut runs = resimulate(&back).unwrap();
+    let (again, samples) = runs.remove(0);
+    assert_eq!(first_divergence(&back, &[samples]), None);
     assert!(
         again.history == result.history,
         "re-simulated history differs"
@@ -56,9 +59,13 @@ fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
 #[test]
 fn a_changed_physics_is_caught_with_time_quantity_and_size() {
     let (_, mut replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
-    let (_, samples) = resimulate(&replay).unwrap();
+    let samples: Vec<_> = resimulate(&replay)
+        .unwrap()
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
     // as if the recording had been made by a model whose fifth sample differed slightly in y
-    replay.samples[4].values[1] += 1e-9;
+    replay.segments[0].samples[4].values[1] += 1e-9;
     let d = first_divergence(&replay, &samples).expect("a divergence");
     assert!(d.contains("y_m") && d.contains("t = "), "{d}");
 }
@@ -166,4 +173,88 @@ fn a_corrupted_file_gives_exit_code_2_and_says_where() {
         err.contains("bad.tvdr: byte") && err.contains("corrupted"),
         "{err}"
     );
+}
+
+/// A drive like the window's: keyboard commands, a reset, then another driveline from the control
+/// panel, all logged by one recorder in one app.
+fn drive_with_a_reset_and_a_driveline_change() -> Replay {
+    use tvdsim::driveline::DrivelineKind;
+    use tvdsim::sim::command::{CommandSource, DriveCommand};
+    use tvdsim::sim::runner::{build_car, headless_app};
+    use tvdsim::sim::{Restart, RunCause, SimClock, SimSettings};
+    use tvdsim::replay::record::Recording;
+
+    let mut first = small_scene();
+    first.duration_s = 60.0;
+    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
+    app.insert_resource(Recording::new(20));
+    let drive = |app: &mut App, speed: f64, steer: f64, a1: f64, updates: usize| {
+        app.insert_resource(CommandSource::External);
+        app.insert_resource(DriveCommand {
+            target_speed_kmh: speed,
+            steer_deg: steer,
+            actuator_n: [a1, 0.0],
+            throttle: None,
+        });
+        for _ in 0..updates {
+            app.update();
+        }
+    };
+    drive(&mut app, 40.0, 0.0, 0.0, 12);
+    drive(&mut app, 40.0, 3.0, 7200.0, 7);
+    app.world_mut().write_message(Restart {
+        settings: SimSettings::new(first.clone()),
+        car: build_car(&first, Path::new(".")).unwrap(),
+        cause: RunCause::Reset,
+    });
+    app.update();
+    drive(&mut app, 30.0, -2.0, 0.0, 9);
+    let mut second = first.clone();
+    second.driveline.kind = DrivelineKind::SpcTvd;
+    app.world_mut().write_message(Restart {
+        settings: SimSettings::new(second.clone()),
+        car: build_car(&second, Path::new(".")).unwrap(),
+        cause: RunCause::Settings,
+    });
+    app.update();
+    drive(&mut app, 50.0, 4.0, 7200.0, 8);
+    let tick = app.world().resource::<SimClock>().tick;
+    app.world().resource::<Recording>().to_replay(tick)
+}
+
+use bevy::prelude::App;
+
+#[test]
+fn a_drive_with_resets_and_settings_changes_re_simulates_segment_by_segment() {
+    use tvdsim::sim::RunCause;
+    let replay = drive_with_a_reset_and_a_driveline_change();
+    let causes: Vec<_> = replay.segments.iter().map(|s| s.header.cause).collect();
+    assert_eq!(causes, [RunCause::Start, RunCause::Reset, RunCause::Settings]);
+    for seg in &replay.segments {
+        assert!(seg.samples.len() >= 5, "{} samples", seg.samples.len());
+        assert_eq!(seg.header.end_tick, seg.samples.last().map(|s| s.tick));
+    }
+    let back = Replay::from_bytes(&replay.to_bytes(), Path::new("mem")).unwrap();
+    assert!(back == replay);
+    let samples: Vec<_> = resimulate(&back)
+        .unwrap()
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
+    assert_eq!(first_divergence(&back, &samples), None);
+    // and a change in the last segment is reported there
+    let mut changed = back.clone();
+    changed.segments[2].samples[3].values[0] += 1e-6;
+    let d = first_divergence(&changed, &samples).expect("a divergence");
+    assert!(d.starts_with("segment 3 (new parameters): t = "), "{d}");
+}
+
+#[test]
+fn a_version_1_file_still_reads_as_one_segment() {
+    let replay = Replay::read(Path::new("tests/fixtures/v1_rav_step_steer.tvdr")).unwrap();
+    assert_eq!(replay.segments.len(), 1);
+    let seg = &replay.segments[0];
+    assert_eq!(seg.header.end_tick, None);
+    assert_eq!(seg.header.play_from_tick, 0);
+    assert!(seg.samples.len() > 100 && seg.commands.len() > 2);
 }

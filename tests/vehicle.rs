@@ -230,13 +230,9 @@ fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
     let restarted = world.resource::<Telemetry>().history.clone();
     let fresh = run(second).history;
     assert_eq!(restarted.len(), fresh.len());
-    let (a, b) = (restarted.last().unwrap(), fresh.last().unwrap());
-    // Not bit for bit: in a fresh app the first tick's suspension rays find no pad (rapier's
-    // query structures only hold it after its first step), after a restart they do. Measured: the
-    // two runs end 3.8 mm apart after 86 m. Left for the replay work to settle.
-    let gap = ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2)).sqrt();
-    assert!(gap < 0.01, "restarted and fresh runs end {gap} m apart");
-    assert_eq!(a.actuators, b.actuators);
+    // Bit for bit: a replay re-simulates each segment of a drive in a fresh app.
+    let k = restarted.iter().zip(&fresh).position(|(a, b)| a != b);
+    assert_eq!(k, None, "restarted and fresh runs differ from sample {k:?}");
 }
 
 #[test]

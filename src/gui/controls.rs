@@ -13,7 +13,7 @@ use crate::driveline::gearsets::RavRatios;
 use crate::scene::schema::Scene;
 use crate::sim::command::{CommandSource, DriveCommand};
 use crate::sim::runner::build_car;
-use crate::sim::{Restart, SimSettings};
+use crate::sim::{Restart, RunCause, SimSettings};
 
 /// What the panel edits before it is applied with a restart.
 #[derive(Resource, Debug, Clone)]
@@ -39,7 +39,7 @@ fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
 }
 
 /// Builds the car for the edited scene and restarts, or says why it cannot.
-fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
+fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunCause) {
     if let Err(e) = crate::scene::load::validate_scene(&editor.scene) {
         editor.message = e.to_string();
         return;
@@ -49,6 +49,7 @@ fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
             restarts.write(Restart {
                 settings: SimSettings::new(editor.scene.clone()),
                 car,
+                cause,
             });
             editor.message = format!("restarted: {}", editor.scene.name);
         }
@@ -141,7 +142,7 @@ fn control_panel(
                 ui.add(egui::DragValue::new(&mut sched.initial).range(0.0..=200.0));
             });
             if ui.button("Apply and restart").clicked() {
-                apply(ed, &mut restarts);
+                apply(ed, &mut restarts, RunCause::Settings);
             }
             ui.separator();
             ui.label("drive (takes over from the scene timeline)");
@@ -181,7 +182,7 @@ fn control_panel(
                         Ok(scene) => {
                             ed.scene = scene;
                             ed.scene_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-                            apply(ed, &mut restarts);
+                            apply(ed, &mut restarts, RunCause::Scene);
                         }
                         Err(e) => ed.message = e.to_string(),
                     }

@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use super::camera::CameraMode;
 use super::vehicle_visual::ShowForces;
 use crate::sim::command::{CommandSource, DriveCommand};
-use crate::sim::{CarTemplate, Restart, SimSettings};
+use crate::sim::{CarTemplate, Restart, RunCause, SimSettings};
 
 /// Keyboard driving state beyond the command itself.
 #[derive(Resource, Debug, Clone, Copy)]
@@ -173,6 +173,7 @@ fn reset_key(
         restarts.write(Restart {
             settings: settings.clone(),
             car: template.0.clone(),
+            cause: RunCause::Reset,
         });
     }
 }

@@ -1,15 +1,21 @@
-//! The replay file format (version 1), little-endian throughout:
+//! The replay file format (version 2), little-endian throughout:
 //!
 //! ```text
-//! magic "TVDSIMRP" | format version u32 | header length u32 | header (JSON: tool version, scene,
-//! sample interval in ticks) | command count u64 | commands (tick u64, target km/h f64, steer deg
-//! f64, actuator forces 2 x f64, throttle flag u8 + f64) | sample count u64 | samples (tick u64 +
-//! 12 x f64) | CRC-32 of everything before it | end marker "TVDSIMEN"
+//! magic "TVDSIMRP" | format version u32 | header length u32 | header (JSON: tool version, sample
+//! interval in ticks, and per segment its full scene, what started it, the tick playback starts
+//! at and the tick it ended) | per segment: command count u64, commands (tick u64, target km/h
+//! f64, steer deg f64, actuator forces 2 x f64, throttle flag u8 + f64), sample count u64, samples
+//! (tick u64 + 12 x f64) | CRC-32 of everything before it | end marker "TVDSIMEN"
 //! ```
 //!
-//! Commands are stored only when they change, so a long drive stays small. A file is accepted only
-//! whole: a wrong magic (foreign file), a newer version, a short read anywhere (truncation), a bad
-//! checksum (corruption) or trailing bytes are each reported with the byte offset.
+//! A drive is a list of segments: each starts a fresh run of its scene (the start, a reset, new
+//! parameters or driveline from the UI, a loaded scene), so a drive with resets re-simulates as
+//! one fresh run per segment. Commands are stored only when they change, so a long drive stays
+//! small. Version 1 files (one segment, header with a single scene) are still read.
+//!
+//! A file is accepted only whole: a wrong magic (foreign file), a newer version, a short read
+//! anywhere (truncation), a bad checksum (corruption) or trailing bytes are each reported with the
+//! byte offset.
 
 use std::fmt;
 use std::io::Write;
@@ -18,11 +24,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::scene::schema::Scene;
+use crate::sim::RunCause;
 use crate::sim::command::DriveCommand;
 
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
 pub const END: &[u8; 8] = b"TVDSIMEN";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const COMMAND_BYTES: usize = 8 + 4 * 8 + 1 + 8;
 const SAMPLE_BYTES: usize = 8 + SAMPLE_FIELDS * 8;
 pub const SAMPLE_FIELDS: usize = 12;
@@ -49,20 +56,48 @@ pub struct SampleRecord {
     pub values: [f64; SAMPLE_FIELDS],
 }
 
+/// What the JSON header says about one segment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Header {
-    pub tool_version: String,
+pub struct SegmentHeader {
+    /// The scene exactly as it was when the segment started (UI edits included).
     pub scene: Scene,
-    pub sample_every_ticks: u64,
+    pub cause: RunCause,
+    /// Where playback of this segment starts (a recording begun mid-drive keeps the drive from
+    /// its start, since re-simulation needs it, and marks where the user pressed record).
+    pub play_from_tick: u64,
+    /// The last tick of the segment; `None`: until the scene's run ends by itself.
+    pub end_tick: Option<u64>,
+}
+
+/// One fresh run of a scene within a replay.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    pub header: SegmentHeader,
+    /// (tick from which it holds, command), in tick order.
+    pub commands: Vec<(u64, DriveCommand)>,
+    pub samples: Vec<SampleRecord>,
 }
 
 /// A whole replay in memory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
-    pub header: Header,
-    /// (tick from which it holds, command), in tick order.
-    pub commands: Vec<(u64, DriveCommand)>,
-    pub samples: Vec<SampleRecord>,
+    pub tool_version: String,
+    pub sample_every_ticks: u64,
+    pub segments: Vec<Segment>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct HeaderV2 {
+    tool_version: String,
+    sample_every_ticks: u64,
+    segments: Vec<SegmentHeader>,
+}
+
+#[derive(Deserialize)]
+struct HeaderV1 {
+    tool_version: String,
+    scene: Scene,
+    sample_every_ticks: u64,
 }
 
 /// What is wrong with a replay file, and where.
@@ -92,29 +127,16 @@ impl Replay {
         let mut b = Vec::new();
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        let header = serde_json::to_vec(&self.header).expect("the header serialises");
+        let header = HeaderV2 {
+            tool_version: self.tool_version.clone(),
+            sample_every_ticks: self.sample_every_ticks,
+            segments: self.segments.iter().map(|s| s.header.clone()).collect(),
+        };
+        let header = serde_json::to_vec(&header).expect("the header serialises");
         b.extend_from_slice(&(header.len() as u32).to_le_bytes());
         b.extend_from_slice(&header);
-        b.extend_from_slice(&(self.commands.len() as u64).to_le_bytes());
-        for (tick, c) in &self.commands {
-            b.extend_from_slice(&tick.to_le_bytes());
-            for v in [
-                c.target_speed_kmh,
-                c.steer_deg,
-                c.actuator_n[0],
-                c.actuator_n[1],
-            ] {
-                b.extend_from_slice(&v.to_le_bytes());
-            }
-            b.push(u8::from(c.throttle.is_some()));
-            b.extend_from_slice(&c.throttle.unwrap_or(0.0).to_le_bytes());
-        }
-        b.extend_from_slice(&(self.samples.len() as u64).to_le_bytes());
-        for s in &self.samples {
-            b.extend_from_slice(&s.tick.to_le_bytes());
-            for v in s.values {
-                b.extend_from_slice(&v.to_le_bytes());
-            }
+        for seg in &self.segments {
+            write_records(&mut b, &seg.commands, &seg.samples);
         }
         let crc = crc32fast::hash(&b);
         b.extend_from_slice(&crc.to_le_bytes());
@@ -161,11 +183,11 @@ impl Replay {
             return Err(r.error(0, "not a tvdsim replay (wrong magic bytes)".into()));
         }
         let version = r.u32("the format version")?;
-        if version != FORMAT_VERSION {
+        if version == 0 || version > FORMAT_VERSION {
             return Err(r.error(
                 8,
                 format!(
-                    "format version {version} is not supported (this build reads version {FORMAT_VERSION}{})",
+                    "format version {version} is not supported (this build reads versions 1 to {FORMAT_VERSION}{})",
                     if version > FORMAT_VERSION { "; the file is from a newer tvdsim" } else { "" }
                 ),
             ));
@@ -184,45 +206,91 @@ impl Replay {
         }
         let header_len = r.u32("the header length")? as usize;
         let header_at = r.pos;
-        let header: Header = serde_json::from_slice(r.take(header_len, "the header")?)
-            .map_err(|e| r.error(header_at, format!("the header is not valid: {e}")))?;
-        let n = r.count("the command count", COMMAND_BYTES)?;
-        let mut commands = Vec::with_capacity(n);
-        for _ in 0..n {
-            let tick = r.u64("a command tick")?;
-            let [target_speed_kmh, steer_deg, a1, a2] = [0; 4].map(|_| r.f64("a command"));
-            let throttle_on = r.take(1, "a throttle flag")?[0];
-            let throttle = r.f64("a throttle")?;
-            commands.push((
-                tick,
-                DriveCommand {
-                    target_speed_kmh: target_speed_kmh?,
-                    steer_deg: steer_deg?,
-                    actuator_n: [a1?, a2?],
-                    throttle: (throttle_on == 1).then_some(throttle),
-                },
-            ));
-        }
-        let n = r.count("the sample count", SAMPLE_BYTES)?;
-        let mut samples = Vec::with_capacity(n);
-        for _ in 0..n {
-            let tick = r.u64("a sample tick")?;
-            let mut values = [0.0; SAMPLE_FIELDS];
-            for v in &mut values {
-                *v = r.f64("a sample value")?;
+        let header_bytes = r.take(header_len, "the header")?;
+        let bad_header = |e: serde_json::Error| {
+            r.error(header_at, format!("the header is not valid: {e}"))
+        };
+        let header = if version == 1 {
+            let v1: HeaderV1 = serde_json::from_slice(header_bytes).map_err(bad_header)?;
+            HeaderV2 {
+                tool_version: v1.tool_version,
+                sample_every_ticks: v1.sample_every_ticks,
+                segments: vec![SegmentHeader {
+                    scene: v1.scene,
+                    cause: RunCause::Start,
+                    play_from_tick: 0,
+                    end_tick: None,
+                }],
             }
-            samples.push(SampleRecord { tick, values });
+        } else {
+            serde_json::from_slice(header_bytes).map_err(bad_header)?
+        };
+        if header.segments.is_empty() {
+            return Err(r.error(header_at, "the header lists no segment: nothing to replay".into()));
+        }
+        let mut segments = Vec::with_capacity(header.segments.len().min(1024));
+        for seg in header.segments {
+            let (commands, samples) = r.records()?;
+            segments.push(Segment {
+                header: seg,
+                commands,
+                samples,
+            });
         }
         if r.pos != body_end {
             return Err(r.error(r.pos, "unexpected bytes after the samples".into()));
         }
         Ok(Self {
-            header,
-            commands,
-            samples,
+            tool_version: header.tool_version,
+            sample_every_ticks: header.sample_every_ticks,
+            segments,
         })
     }
+
+    /// Playback length over all segments, in ticks from each segment's playback start.
+    pub fn total_ticks(&self) -> u64 {
+        self.segments
+            .iter()
+            .map(|s| s.end_tick().saturating_sub(s.header.play_from_tick))
+            .sum()
+    }
 }
+
+impl Segment {
+    /// The last tick of the segment, from the header or else its last sample.
+    pub fn end_tick(&self) -> u64 {
+        self.header
+            .end_tick
+            .or_else(|| self.samples.last().map(|s| s.tick))
+            .unwrap_or(0)
+    }
+}
+
+fn write_records(b: &mut Vec<u8>, commands: &[(u64, DriveCommand)], samples: &[SampleRecord]) {
+    b.extend_from_slice(&(commands.len() as u64).to_le_bytes());
+    for (tick, c) in commands {
+        b.extend_from_slice(&tick.to_le_bytes());
+        for v in [
+            c.target_speed_kmh,
+            c.steer_deg,
+            c.actuator_n[0],
+            c.actuator_n[1],
+        ] {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+        b.push(u8::from(c.throttle.is_some()));
+        b.extend_from_slice(&c.throttle.unwrap_or(0.0).to_le_bytes());
+    }
+    b.extend_from_slice(&(samples.len() as u64).to_le_bytes());
+    for s in samples {
+        b.extend_from_slice(&s.tick.to_le_bytes());
+        for v in s.values {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+}
+
+type Records = (Vec<(u64, DriveCommand)>, Vec<SampleRecord>);
 
 struct Reader<'a> {
     bytes: &'a [u8],
@@ -267,6 +335,38 @@ impl<'a> Reader<'a> {
         Ok(f64::from_le_bytes(
             self.take(8, what)?.try_into().expect("8 bytes"),
         ))
+    }
+
+    /// One segment's commands and samples.
+    fn records(&mut self) -> Result<Records, ReplayError> {
+        let n = self.count("the command count", COMMAND_BYTES)?;
+        let mut commands = Vec::with_capacity(n);
+        for _ in 0..n {
+            let tick = self.u64("a command tick")?;
+            let [target_speed_kmh, steer_deg, a1, a2] = [0; 4].map(|_| self.f64("a command"));
+            let throttle_on = self.take(1, "a throttle flag")?[0];
+            let throttle = self.f64("a throttle")?;
+            commands.push((
+                tick,
+                DriveCommand {
+                    target_speed_kmh: target_speed_kmh?,
+                    steer_deg: steer_deg?,
+                    actuator_n: [a1?, a2?],
+                    throttle: (throttle_on == 1).then_some(throttle),
+                },
+            ));
+        }
+        let n = self.count("the sample count", SAMPLE_BYTES)?;
+        let mut samples = Vec::with_capacity(n);
+        for _ in 0..n {
+            let tick = self.u64("a sample tick")?;
+            let mut values = [0.0; SAMPLE_FIELDS];
+            for v in &mut values {
+                *v = self.f64("a sample value")?;
+            }
+            samples.push(SampleRecord { tick, values });
+        }
+        Ok((commands, samples))
     }
 
     /// A record count, checked against the bytes left so a bad count cannot allocate wildly.

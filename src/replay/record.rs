@@ -2,17 +2,65 @@
 
 use bevy::prelude::*;
 
-use super::format::{SAMPLE_FIELDS, SampleRecord};
+use super::format::{Replay, SAMPLE_FIELDS, SampleRecord, Segment, SegmentHeader};
+use crate::scene::schema::Scene;
 use crate::sim::command::DriveCommand;
 use crate::sim::telemetry::Sample;
-use crate::sim::{SimClock, Telemetry};
+use crate::sim::{RunCause, SimClock, Telemetry};
 
-/// Present while a run is recorded: every change of the command, and samples at a lower rate.
+/// Present while runs are logged: per run (segment) every change of the command, and samples at
+/// a lower rate. The simulation plugin's restart opens a new segment.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct Recording {
-    pub commands: Vec<(u64, DriveCommand)>,
-    pub samples: Vec<SampleRecord>,
     pub sample_every_ticks: u64,
+    /// Finished segments, then the current one.
+    pub segments: Vec<Segment>,
+    /// Keep finished segments when a new one starts (recording a drive); otherwise only the
+    /// current one is kept (the window's log while not recording, so it can start any time).
+    pub keep_finished: bool,
+}
+
+impl Recording {
+    pub fn new(sample_every_ticks: u64) -> Self {
+        Self {
+            sample_every_ticks,
+            segments: Vec::new(),
+            keep_finished: true,
+        }
+    }
+
+    /// Closes the current segment after `last_tick` ticks and opens one for a fresh run.
+    pub fn begin_segment(&mut self, scene: Scene, cause: RunCause, last_tick: u64) {
+        if let Some(current) = self.segments.last_mut() {
+            current.header.end_tick = Some(last_tick);
+        }
+        if !self.keep_finished {
+            self.segments.clear();
+        }
+        self.segments.push(Segment {
+            header: SegmentHeader {
+                scene,
+                cause,
+                play_from_tick: 0,
+                end_tick: None,
+            },
+            commands: Vec::new(),
+            samples: Vec::new(),
+        });
+    }
+
+    /// The replay of everything logged, the current segment ending after `last_tick` ticks.
+    pub fn to_replay(&self, last_tick: u64) -> Replay {
+        let mut segments = self.segments.clone();
+        if let Some(current) = segments.last_mut() {
+            current.header.end_tick = Some(last_tick);
+        }
+        Replay {
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+            sample_every_ticks: self.sample_every_ticks,
+            segments,
+        }
+    }
 }
 
 /// Present while a replay drives the run: the recorded commands, fed at their ticks.
@@ -60,8 +108,11 @@ pub fn record_command(
     clock: Res<SimClock>,
     command: Res<DriveCommand>,
 ) {
-    if recording.commands.last().map(|(_, c)| c) != Some(&*command) {
-        recording.commands.push((clock.tick, *command));
+    let Some(seg) = recording.segments.last_mut() else {
+        return;
+    };
+    if seg.commands.last().map(|(_, c)| c) != Some(&*command) {
+        seg.commands.push((clock.tick, *command));
     }
 }
 
@@ -71,14 +122,14 @@ pub fn record_sample(
     telemetry: Res<Telemetry>,
 ) {
     let every = recording.sample_every_ticks.max(1);
+    let Some(seg) = recording.segments.last_mut() else {
+        return;
+    };
     if clock.tick.is_multiple_of(every)
         && let Some(s) = &telemetry.latest
-        && recording
-            .samples
-            .last()
-            .is_none_or(|r| r.tick != clock.tick)
+        && seg.samples.last().is_none_or(|r| r.tick != clock.tick)
     {
-        recording.samples.push(SampleRecord {
+        seg.samples.push(SampleRecord {
             tick: clock.tick,
             values: sample_values(s),
         });

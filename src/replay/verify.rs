@@ -1,75 +1,110 @@
-//! Recording a headless run, and re-simulating a replay to verify or export it.
+//! Recording a headless run, and re-simulating a replay to verify or export it: every segment of a
+//! replay is a fresh run, so each is re-simulated in a fresh headless app.
 
 use std::path::Path;
 
-use super::format::{Header, Replay, SAMPLE_NAMES, SampleRecord};
+use super::format::{Replay, SAMPLE_NAMES, SampleRecord, Segment};
 use super::record::{Recording, ReplayFeed};
 use crate::scene::schema::Scene;
-use crate::sim::SimSettings;
 use crate::sim::command::CommandSource;
 use crate::sim::runner::{RunResult, run_scene_with};
+use crate::sim::{SimClock, SimSettings, StopAtTick};
 
 /// Verification samples every this many seconds of simulated time.
 pub const SAMPLE_EVERY_S: f64 = 0.1;
 
+/// Sample interval (ticks) for a scene's step.
+pub fn sample_every_ticks(scene: &Scene) -> u64 {
+    ((SAMPLE_EVERY_S / SimSettings::new(scene.clone()).dt_s()).round() as u64).max(1)
+}
+
 /// Runs a scene headless and returns its result with the replay of it.
 pub fn record_scene(scene: &Scene, scene_dir: &Path) -> anyhow::Result<(RunResult, Replay)> {
-    let every = ((SAMPLE_EVERY_S / SimSettings::new(scene.clone()).dt_s()).round() as u64).max(1);
+    let every = sample_every_ticks(scene);
     let (result, mut app) = run_scene_with(
         scene,
         scene_dir,
         |_| {},
         |app| {
-            app.insert_resource(Recording {
-                sample_every_ticks: every,
-                ..Default::default()
-            });
+            app.insert_resource(Recording::new(every));
         },
     )?;
+    let last_tick = app.world().resource::<SimClock>().tick;
     let rec = app
         .world_mut()
         .remove_resource::<Recording>()
         .expect("recorder");
-    let replay = Replay {
-        header: Header {
-            tool_version: env!("CARGO_PKG_VERSION").to_string(),
-            scene: scene.clone(),
-            sample_every_ticks: every,
-        },
-        commands: rec.commands,
-        samples: rec.samples,
-    };
-    Ok((result, replay))
+    Ok((result, rec.to_replay(last_tick)))
 }
 
-/// Re-simulates a replay: the recorded scene driven by the recorded commands, sampled the same way.
-pub fn resimulate(replay: &Replay) -> anyhow::Result<(RunResult, Vec<SampleRecord>)> {
+/// Re-simulates one segment: its scene driven by its commands up to its end, sampled the same way.
+pub fn resimulate_segment(
+    segment: &Segment,
+    sample_every_ticks: u64,
+) -> anyhow::Result<(RunResult, Vec<SampleRecord>)> {
     let (result, mut app) = run_scene_with(
-        &replay.header.scene,
+        &segment.header.scene,
         Path::new("."),
         |_| {},
         |app| {
             app.insert_resource(CommandSource::External)
                 .insert_resource(ReplayFeed {
-                    commands: replay.commands.clone(),
+                    commands: segment.commands.clone(),
                 })
-                .insert_resource(Recording {
-                    sample_every_ticks: replay.header.sample_every_ticks,
-                    ..Default::default()
-                });
+                .insert_resource(StopAtTick(segment.header.end_tick))
+                .insert_resource(Recording::new(sample_every_ticks));
         },
     )?;
-    let rec = app
+    let mut rec = app
         .world_mut()
         .remove_resource::<Recording>()
         .expect("recorder");
-    Ok((result, rec.samples))
+    let samples = rec.segments.pop().map(|s| s.samples).unwrap_or_default();
+    Ok((result, samples))
+}
+
+/// Re-simulates every segment of a replay.
+pub fn resimulate(replay: &Replay) -> anyhow::Result<Vec<(RunResult, Vec<SampleRecord>)>> {
+    replay
+        .segments
+        .iter()
+        .map(|s| resimulate_segment(s, replay.sample_every_ticks))
+        .collect()
 }
 
 /// The first place the re-simulation differs from the recording, in words; `None` if bit-identical.
-pub fn first_divergence(replay: &Replay, resimulated: &[SampleRecord]) -> Option<String> {
-    let settings = SimSettings::new(replay.header.scene.clone());
-    for (k, rec) in replay.samples.iter().enumerate() {
+pub fn first_divergence(replay: &Replay, resimulated: &[Vec<SampleRecord>]) -> Option<String> {
+    if resimulated.len() != replay.segments.len() {
+        return Some(format!(
+            "{} segments re-simulated for {} recorded",
+            resimulated.len(),
+            replay.segments.len()
+        ));
+    }
+    let many = replay.segments.len() > 1;
+    replay
+        .segments
+        .iter()
+        .zip(resimulated)
+        .enumerate()
+        .find_map(|(k, (seg, new))| {
+            segment_divergence(seg, new).map(|d| {
+                if many {
+                    format!(
+                        "segment {} ({}): {d}",
+                        k + 1,
+                        seg.header.cause.describe()
+                    )
+                } else {
+                    d
+                }
+            })
+        })
+}
+
+fn segment_divergence(segment: &Segment, resimulated: &[SampleRecord]) -> Option<String> {
+    let settings = SimSettings::new(segment.header.scene.clone());
+    for (k, rec) in segment.samples.iter().enumerate() {
         let Some(new) = resimulated.get(k) else {
             return Some(format!(
                 "the re-simulation ended at t = {:.3} s, before the recorded sample at t = {:.3} s",
@@ -96,11 +131,11 @@ pub fn first_divergence(replay: &Replay, resimulated: &[SampleRecord]) -> Option
             }
         }
     }
-    if resimulated.len() > replay.samples.len() {
+    if resimulated.len() > segment.samples.len() {
         return Some(format!(
             "the re-simulation produced {} samples, the recording {}",
             resimulated.len(),
-            replay.samples.len()
+            segment.samples.len()
         ));
     }
     None

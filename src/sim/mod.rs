@@ -24,6 +24,9 @@ use bevy_rapier3d::prelude::*;
 use command::{CommandSource, DriveCommand};
 use telemetry::{Sample, sample_car};
 
+use serde::{Deserialize, Serialize};
+
+use crate::replay::record::Recording;
 use crate::scene::schema::Scene;
 use crate::vehicle::car::Car;
 use crate::vehicle::{spawn, systems};
@@ -125,19 +128,62 @@ impl Telemetry {
 pub struct Restart {
     pub settings: SimSettings,
     pub car: Car,
+    pub cause: RunCause,
 }
+
+/// What started a run: a replay keeps it per segment, and playback lists them as events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunCause {
+    /// The app's first run.
+    Start,
+    /// The same scene from its start (the R key).
+    Reset,
+    /// Parameters or the driveline changed in the control panel.
+    Settings,
+    /// A scene file was loaded.
+    Scene,
+}
+
+impl RunCause {
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Start => "start",
+            Self::Reset => "reset",
+            Self::Settings => "new parameters",
+            Self::Scene => "scene loaded",
+        }
+    }
+}
+
+/// Ends the run after this many ticks (a replay segment ends where its recording did).
+#[derive(Resource, Debug, Clone, Copy, Default)]
+pub struct StopAtTick(pub Option<u64>);
 
 /// A restart waiting for rapier to drop the old body (its removal is synced in PostUpdate).
 #[derive(Resource, Default)]
 struct PendingRestart(Option<Restart>);
 
-/// Restarts in two frames: first the old car is despawned and the physics held, so rapier removes
-/// its body; then the new car starts on a world exactly like a fresh app's.
+/// Whether rapier has stepped since the pad was spawned. Its query structures (the broad phase's
+/// tree) only hold a collider after a step, and a car whose first suspension rays missed the pad
+/// would start differently from one spawned later: every car, the first one too, waits for this.
+#[derive(Resource, Default)]
+struct PadQueryable(bool);
+
+fn mark_pad_queryable(mut queryable: ResMut<PadQueryable>) {
+    queryable.0 = true;
+}
+
+/// Starts every run, the first one too, so that a run is the same bit for bit however it began
+/// (a replay re-simulates each segment of a drive in a fresh app). A restart takes two frames:
+/// first the old car is despawned and the physics held, so rapier removes its body; then the new
+/// car starts on a world with only the pad in it, exactly like a fresh app's once it has stepped.
 #[allow(clippy::too_many_arguments)]
 fn restart(
     mut commands: Commands,
     mut restarts: MessageReader<Restart>,
     mut pending: ResMut<PendingRestart>,
+    pad_queryable: Res<PadQueryable>,
     mut status: ResMut<SimStatus>,
     cars: Query<Entity, With<Car>>,
     mut rapier_config: Query<&mut RapierConfiguration>,
@@ -145,6 +191,8 @@ fn restart(
     mut timestep: ResMut<TimestepMode>,
     mut source: ResMut<CommandSource>,
     mut command: ResMut<DriveCommand>,
+    mut recording: Option<ResMut<Recording>>,
+    clock: Res<SimClock>,
 ) {
     if let Some(r) = restarts.read().last().cloned() {
         for e in &cars {
@@ -154,10 +202,13 @@ fn restart(
         for mut c in &mut rapier_config {
             c.physics_pipeline_active = false;
         }
+        // A new scene's maneuver plays out unless something takes over again.
+        *source = CommandSource::Timeline;
+        *command = DriveCommand::default();
         pending.0 = Some(r);
         return;
     }
-    if !cars.is_empty() {
+    if !cars.is_empty() || !pad_queryable.0 {
         return;
     }
     let Some(r) = pending.0.take() else {
@@ -171,8 +222,9 @@ fn restart(
     for mut c in &mut rapier_config {
         c.physics_pipeline_active = true;
     }
-    *source = CommandSource::Timeline;
-    *command = DriveCommand::default();
+    if let Some(rec) = recording.as_deref_mut() {
+        rec.begin_segment(r.settings.scene.clone(), r.cause, clock.tick);
+    }
     commands.insert_resource(Telemetry::for_run(&r.settings, &r.car));
     commands.insert_resource(SimClock::default());
     commands.insert_resource(SimStatus::default());
@@ -229,9 +281,21 @@ impl Plugin for SimPlugin {
                     .run_if(running),
             )
             .add_message::<Restart>()
-            .init_resource::<PendingRestart>()
+            .insert_resource(PendingRestart(Some(Restart {
+                settings: self.settings.clone(),
+                car: self.car.clone(),
+                cause: RunCause::Start,
+            })))
+            .init_resource::<StopAtTick>()
+            .init_resource::<PadQueryable>()
             .add_systems(Startup, spawn_world)
             .add_systems(PreUpdate, restart)
+            .add_systems(
+                FixedUpdate,
+                mark_pad_queryable
+                    .after(PhysicsSet::StepSimulation)
+                    .run_if(|q: Res<PadQueryable>| !q.0),
+            )
             .add_systems(
                 FixedUpdate,
                 (
@@ -272,9 +336,9 @@ fn running(status: Res<SimStatus>) -> bool {
     !status.finished
 }
 
-fn spawn_world(mut commands: Commands, template: Res<CarTemplate>) {
+/// The pad only: the first car comes through [`restart`] once rapier has stepped with the pad.
+fn spawn_world(mut commands: Commands) {
     spawn::spawn_pad(&mut commands);
-    spawn::spawn_car(&mut commands, template.0.clone());
 }
 
 fn timeline_command(
@@ -292,6 +356,7 @@ fn record_tick(
     mut status: ResMut<SimStatus>,
     mut telemetry: ResMut<Telemetry>,
     command: Res<DriveCommand>,
+    stop_at: Res<StopAtTick>,
     cars: Query<(&Car, &Transform, &Velocity)>,
     mut rapier_config: Query<&mut RapierConfiguration>,
 ) {
@@ -320,7 +385,12 @@ fn record_tick(
             telemetry.heading_at_zero_deg = Some(sample.heading_deg);
         }
     }
-    let stop = decide_stop(&settings, &mut status, &telemetry, &sample, t, finite);
+    let stop = decide_stop(&settings, &mut status, &telemetry, &sample, t, finite).or_else(|| {
+        stop_at
+            .0
+            .is_some_and(|end| clock.tick >= end)
+            .then(|| "reached the end of the recording".to_string())
+    });
     if finite {
         telemetry.latest = Some(sample);
         telemetry.latest_velocity = v;
