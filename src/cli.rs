@@ -322,19 +322,17 @@ pub fn check(paths: &[std::path::PathBuf], junit: Option<&Path>, quiet: bool) ->
 /// `tvdsim drive` (and `tvdsim` alone): the window, or one line saying why it cannot open.
 pub fn drive(
     scene: Option<&Path>,
-    screenshot: Option<std::path::PathBuf>,
+    screenshot: Option<PathBuf>,
     after_s: f64,
+    record: Option<PathBuf>,
 ) -> Result<(), Exit> {
-    if !crate::gui::display_available() {
-        return Err(Exit::Failure(
-            "no display (DISPLAY is not set), so no window: use the headless commands \
-             `tvdsim run`, `tvdsim check`, `tvdsim paper` or `tvdsim configs`"
-                .to_string(),
-        ));
-    }
-    if !after_s.is_finite() {
+    check_window_args(after_s)?;
+    if let Some(f) = &record
+        && f.exists()
+    {
         return Err(Exit::Usage(format!(
-            "--after {after_s}: not allowed (allowed: a finite scene time in seconds)"
+            "--record {}: the file exists already; a recording is never overwritten",
+            f.display()
         )));
     }
     let (scene, dir) = match scene {
@@ -345,23 +343,78 @@ pub fn drive(
                 duration_s: 3600.0,
                 ..Default::default()
             },
-            std::path::PathBuf::from("."),
+            PathBuf::from("."),
         ),
     };
     let car = crate::sim::runner::build_car(&scene, &dir)?;
-    let exit = crate::gui::run_window(
+    window_result(crate::gui::run_window(
         scene,
         car,
         crate::gui::DriveOptions {
             screenshot,
             after_s,
+            record,
         },
-    );
+        None,
+    ))
+}
+
+/// The window needs a display; --after must be a time.
+fn check_window_args(after_s: f64) -> Result<(), Exit> {
+    if !crate::gui::display_available() {
+        return Err(Exit::Failure(
+            "no display (DISPLAY is not set), so no window: use the headless commands \
+             `tvdsim run`, `tvdsim check`, `tvdsim paper`, `tvdsim replay verify` or `tvdsim configs`"
+                .to_string(),
+        ));
+    }
+    if !after_s.is_finite() {
+        return Err(Exit::Usage(format!(
+            "--after {after_s}: not allowed (allowed: a finite scene time in seconds)"
+        )));
+    }
+    Ok(())
+}
+
+fn window_result(exit: bevy::app::AppExit) -> Result<(), Exit> {
     if exit.is_success() {
         Ok(())
     } else {
         Err(Exit::Failure("the window could not render".to_string()))
     }
+}
+
+/// `tvdsim replay FILE`: playback in the window.
+pub fn replay_window(
+    file: &Path,
+    screenshot: Option<PathBuf>,
+    after_s: f64,
+    at_s: f64,
+) -> Result<(), Exit> {
+    let replay = read_replay(file)?;
+    check_window_args(after_s)?;
+    if !at_s.is_finite() || at_s < 0.0 {
+        return Err(Exit::Usage(format!(
+            "--at {at_s}: not allowed (allowed: seconds into the replay, 0 or more)"
+        )));
+    }
+    let first = &replay.segments[0].header.scene;
+    let car = crate::sim::runner::build_car(first, Path::new("."))?;
+    let scene = first.clone();
+    window_result(crate::gui::run_window(
+        scene,
+        car,
+        crate::gui::DriveOptions {
+            screenshot,
+            after_s,
+            record: None,
+        },
+        Some(crate::gui::playback::Playback::new(
+            replay,
+            file.to_path_buf(),
+            at_s,
+        )),
+    ))
 }
 
 /// `tvdsim run SCENE --record FILE`.

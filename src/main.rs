@@ -60,10 +60,23 @@ enum Command {
         #[arg(long)]
         record: Option<PathBuf>,
     },
-    /// Recorded runs: verify that they re-simulate bit for bit, or export them to CSV.
+    /// Recorded runs: play one in the window (`tvdsim replay FILE`), verify that it re-simulates
+    /// bit for bit, or export it to CSV.
+    #[command(args_conflicts_with_subcommands = true)]
     Replay {
         #[command(subcommand)]
-        action: ReplayAction,
+        action: Option<ReplayAction>,
+        /// The replay to play in the window, with a timeline.
+        file: Option<PathBuf>,
+        /// Save a PNG of the window at scene time --after, then exit.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Timeline time (s) of the screenshot.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        after: f64,
+        /// Start playback this many seconds into the timeline.
+        #[arg(long, default_value_t = 0.0)]
+        at: f64,
     },
     /// Run scenes and check their expectations; exit code 0 only if all hold.
     Check {
@@ -84,6 +97,10 @@ enum Command {
         /// Scene time (s, 0 = end of the launch) of the screenshot.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         after: f64,
+        /// Record the drive from the start into this file (saved when recording stops or the
+        /// window closes; an existing file is never replaced).
+        #[arg(long)]
+        record: Option<PathBuf>,
     },
     /// Reproduce the reference paper's studies.
     Paper {
@@ -105,12 +122,13 @@ enum Command {
 fn main() -> ExitCode {
     let args = Args::parse();
     let result = match args.command {
-        None => cli::drive(None, None, 0.0),
+        None => cli::drive(None, None, 0.0, None),
         Some(Command::Drive {
             scene,
             screenshot,
             after,
-        }) => cli::drive(scene.as_deref(), screenshot, after),
+            record,
+        }) => cli::drive(scene.as_deref(), screenshot, after, record),
         Some(Command::Configs { i_sl, i_ss, json }) => cli::configs(i_sl, i_ss, json),
         Some(Command::Run {
             scenes,
@@ -127,11 +145,27 @@ fn main() -> ExitCode {
             record: None,
         }) => cli::run(&scenes, &out, json, quiet),
         Some(Command::Replay {
-            action: ReplayAction::Verify { file },
+            action: Some(ReplayAction::Verify { file }),
+            ..
         }) => cli::replay_verify(&file),
         Some(Command::Replay {
-            action: ReplayAction::Export { file, csv },
+            action: Some(ReplayAction::Export { file, csv }),
+            ..
         }) => cli::replay_export(&file, &csv),
+        Some(Command::Replay {
+            action: None,
+            file: Some(file),
+            screenshot,
+            after,
+            at,
+        }) => cli::replay_window(&file, screenshot, after, at),
+        Some(Command::Replay {
+            action: None,
+            file: None,
+            ..
+        }) => Err(Exit::Usage(
+            "replay: give a FILE to play, or `verify FILE`, or `export FILE --csv OUT`".to_string(),
+        )),
         Some(Command::Check {
             scenes,
             junit,

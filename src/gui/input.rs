@@ -47,6 +47,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("P", "pause / resume"),
     ("N", "one physics step (while paused)"),
     ("R", "reset: the scene from its start"),
+    ("V", "record start / stop (saved under recordings/)"),
     ("[ / ]", "time scale down / up (0.1x to 10x)"),
     ("Esc", "close"),
 ];
@@ -54,9 +55,15 @@ pub const KEYS: &[(&str, &str)] = &[
 const STEER_RATE_DEGPS: f64 = 12.0;
 const MAX_STEER_DEG: f64 = 30.0;
 
+/// View, pause, time scale and single step: in every window, playback included.
 pub fn plugin(app: &mut App) {
     app.init_resource::<Manual>()
-        .add_systems(Update, (driving_keys, view_keys, reset_key, single_step));
+        .add_systems(Update, (view_keys, single_step));
+}
+
+/// Driving and reset: only when the user drives (not while a replay plays).
+pub fn driving_plugin(app: &mut App) {
+    app.add_systems(Update, (driving_keys, reset_key));
 }
 
 fn driving_keys(

@@ -7,6 +7,8 @@ pub mod input;
 pub mod lever;
 pub mod pad;
 pub mod panels;
+pub mod playback;
+pub mod recording;
 pub mod screenshot;
 pub mod vehicle_visual;
 
@@ -26,6 +28,8 @@ pub struct DriveOptions {
     /// Save a PNG of the window at scene time `after_s` and exit.
     pub screenshot: Option<PathBuf>,
     pub after_s: f64,
+    /// Record from the start into this file.
+    pub record: Option<PathBuf>,
 }
 
 /// Everything drawn on top of the simulation.
@@ -37,11 +41,16 @@ impl Plugin for GuiPlugin {
             pad::plugin,
             vehicle_visual::plugin,
             camera::plugin,
-            controls::plugin,
             input::plugin,
             panels::plugin,
             screenshot::plugin,
         ));
+        // A replay plays its recorded commands: no driving, no editing, no recording of it.
+        if app.world().contains_resource::<playback::Playback>() {
+            app.add_plugins(playback::plugin);
+        } else {
+            app.add_plugins((controls::plugin, input::driving_plugin, recording::plugin));
+        }
     }
 }
 
@@ -58,12 +67,22 @@ fn allow_slow_frames(mut time: ResMut<Time<Virtual>>) {
     time.set_max_delta(std::time::Duration::from_secs(1));
 }
 
-/// Opens the simulator window on a scene; returns when the window closes.
-pub fn run_window(scene: Scene, car: Car, options: DriveOptions) -> AppExit {
+/// Opens the simulator window on a scene, or on a replay's first segment for playback; returns
+/// when the window closes.
+pub fn run_window(
+    scene: Scene,
+    car: Car,
+    options: DriveOptions,
+    playback: Option<playback::Playback>,
+) -> AppExit {
     let mut app = App::new();
+    let title = match &playback {
+        Some(p) => format!("tvdsim - replay {}", p.path.display()),
+        None => format!("tvdsim - {}", scene.name),
+    };
     app.add_plugins(DefaultPlugins.set(WindowPlugin {
         primary_window: Some(Window {
-            title: format!("tvdsim - {}", scene.name),
+            title,
             resolution: WindowResolution::new(1600, 900),
             ..default()
         }),
@@ -73,8 +92,11 @@ pub fn run_window(scene: Scene, car: Car, options: DriveOptions) -> AppExit {
         settings: SimSettings::new(scene),
         car,
     })
-    .add_plugins(GuiPlugin)
-    .insert_resource(options)
+    .insert_resource(options);
+    if let Some(p) = playback {
+        app.insert_resource(p);
+    }
+    app.add_plugins(GuiPlugin)
     .add_systems(Startup, allow_slow_frames);
     app.run()
 }

@@ -44,6 +44,7 @@ fn draw_panels(
     time: Res<Time<Virtual>>,
     real: Res<Time<Real>>,
     clock: Res<SimClock>,
+    playback: Option<Res<super::playback::Playback>>,
     diagnostics: Res<DiagnosticsStore>,
     mut rtf: Local<(u64, f64)>,
 ) -> Result {
@@ -156,7 +157,9 @@ fn draw_panels(
                 "actuators {:.0} / {:.0} N   input {}",
                 command.actuator_n[0],
                 command.actuator_n[1],
-                if *source == CommandSource::Timeline {
+                if playback.is_some() {
+                    "replay"
+                } else if *source == CommandSource::Timeline {
                     "scene"
                 } else {
                     "keyboard"

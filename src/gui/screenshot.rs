@@ -7,6 +7,7 @@ use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 
 use super::DriveOptions;
+use super::playback::Playback;
 use crate::sim::{SimClock, SimSettings};
 
 /// Give up if no frame could be captured within this much wall time after it was requested.
@@ -29,6 +30,7 @@ fn request_capture(
     options: Res<DriveOptions>,
     settings: Res<SimSettings>,
     clock: Res<SimClock>,
+    playback: Option<Res<Playback>>,
     mut capture: ResMut<Capture>,
     mut exit: MessageWriter<AppExit>,
 ) {
@@ -47,11 +49,23 @@ fn request_capture(
             eprintln!("error: the window produced no frame to capture within {CAPTURE_TIMEOUT:?}");
             exit.write(AppExit::error());
         }
-        (None, None) if settings.time_at(clock.tick) >= options.after_s => {
+        (None, None) if now_s(&settings, &clock, playback.as_deref()) >= Some(options.after_s) => {
             capture.requested_at = Some(std::time::Instant::now());
             commands.spawn(Screenshot::primary_window());
         }
         _ => {}
+    }
+}
+
+/// The time `--after` refers to: scene time when driving, the timeline's time in a replay (once
+/// it is not seeking).
+fn now_s(settings: &SimSettings, clock: &SimClock, playback: Option<&Playback>) -> Option<f64> {
+    match playback {
+        None => Some(settings.time_at(clock.tick)),
+        Some(pb) if pb.awaiting.is_none() && pb.seek_to.is_none() => {
+            Some(pb.position(pb.segment, clock.tick) as f64 * settings.dt_s())
+        }
+        Some(_) => None,
     }
 }
 

@@ -135,3 +135,63 @@ pub fn record_sample(
         });
     }
 }
+
+/// A path in `dir` for a new recording that exists nowhere yet: `drive-YYYYMMDD-HHMMSS.tvdr`
+/// (UTC), with `-2`, `-3`, ... appended when that name is taken.
+pub fn new_recording_path(dir: &std::path::Path, now: std::time::SystemTime) -> std::path::PathBuf {
+    let secs = now
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (y, m, d) = civil_from_days((secs / 86_400) as i64);
+    let s = secs % 86_400;
+    let stem = format!(
+        "drive-{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        s / 3600,
+        s / 60 % 60,
+        s % 60
+    );
+    let mut path = dir.join(format!("{stem}.tvdr"));
+    let mut n = 2;
+    while path.exists() {
+        path = dir.join(format!("{stem}-{n}.tvdr"));
+        n += 1;
+    }
+    path
+}
+
+/// Calendar date of a day count since 1970-01-01 (H. Hinnant's `civil_from_days`).
+fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (yoe + era * 400 + i64::from(m <= 2), m, d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recording_names_are_dated_and_never_taken() {
+        // 2026-12-14 21:35:24 UTC
+        let t = std::time::UNIX_EPOCH + std::time::Duration::from_secs(1_797_284_124);
+        let dir = tempfile::tempdir().unwrap();
+        let first = new_recording_path(dir.path(), t);
+        assert_eq!(first.file_name().unwrap(), "drive-20261214-213524.tvdr");
+        std::fs::write(&first, b"x").unwrap();
+        let second = new_recording_path(dir.path(), t);
+        assert_eq!(second.file_name().unwrap(), "drive-20261214-213524-2.tvdr");
+    }
+
+    #[test]
+    fn civil_dates_match_known_days() {
+        assert_eq!(civil_from_days(0), (1970, 1, 1));
+        assert_eq!(civil_from_days(11_016), (2000, 2, 29));
+        assert_eq!(civil_from_days(-1), (1969, 12, 31));
+    }
+}

@@ -156,6 +156,11 @@ impl RunCause {
     }
 }
 
+/// Counts the runs started so far (1 after the first car is on the pad): a restart is done once
+/// this has moved on.
+#[derive(Resource, Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RunGeneration(pub u64);
+
 /// Ends the run after this many ticks (a replay segment ends where its recording did).
 #[derive(Resource, Debug, Clone, Copy, Default)]
 pub struct StopAtTick(pub Option<u64>);
@@ -193,6 +198,7 @@ fn restart(
     mut command: ResMut<DriveCommand>,
     mut recording: Option<ResMut<Recording>>,
     clock: Res<SimClock>,
+    mut generation: ResMut<RunGeneration>,
 ) {
     if let Some(r) = restarts.read().last().cloned() {
         for e in &cars {
@@ -225,6 +231,7 @@ fn restart(
     if let Some(rec) = recording.as_deref_mut() {
         rec.begin_segment(r.settings.scene.clone(), r.cause, clock.tick);
     }
+    generation.0 += 1;
     commands.insert_resource(Telemetry::for_run(&r.settings, &r.car));
     commands.insert_resource(SimClock::default());
     commands.insert_resource(SimStatus::default());
@@ -287,6 +294,7 @@ impl Plugin for SimPlugin {
                 cause: RunCause::Start,
             })))
             .init_resource::<StopAtTick>()
+            .init_resource::<RunGeneration>()
             .init_resource::<PadQueryable>()
             .add_systems(Startup, spawn_world)
             .add_systems(PreUpdate, restart)
@@ -349,8 +357,9 @@ fn timeline_command(
     *command = DriveCommand::from_maneuver(&settings.scene.maneuver, settings.time_at(clock.tick));
 }
 
+/// Advances the clock and takes this tick's sample; systems comparing or logging samples go after it.
 #[allow(clippy::too_many_arguments)]
-fn record_tick(
+pub fn record_tick(
     settings: Res<SimSettings>,
     mut clock: ResMut<SimClock>,
     mut status: ResMut<SimStatus>,
