@@ -1,16 +1,42 @@
 //! The real window, rendered under Xvfb with Mesa's software Vulkan: `tvdsim drive --screenshot`
-//! must save a picture in which the pad, the car and the lever panel are where they belong.
+//! must save a picture in which the pad, the car and the lever panel are where they belong; a
+//! drive driven by real key presses (xdotool) records a replay that re-simulates bit for bit; and
+//! `tvdsim replay` plays one back with its timeline.
 //!
-//! Without Xvfb the test says in one line that it did not run; `.ci/run` sets
+//! Without Xvfb (or xdotool) a test says in one line that it did not run; `.ci/run` sets
 //! `TVDSIM_REQUIRE_WINDOW=1`, which turns that skip into a failure so CI always renders.
 
 use std::process::Command;
+use std::sync::Mutex;
 
-fn xvfb_available() -> bool {
-    Command::new("sh")
-        .args(["-c", "command -v xvfb-run"])
-        .output()
-        .is_ok_and(|o| o.status.success())
+/// One window at a time: software rendering takes both cores, and three windows at once slow each
+/// other down so much that frames are captured late.
+static ONE_WINDOW: Mutex<()> = Mutex::new(());
+
+fn one_window() -> std::sync::MutexGuard<'static, ()> {
+    ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Whether the tools are installed; a one-line skip otherwise, or a failure where CI requires it.
+fn tools_available(tools: &[&str]) -> bool {
+    let missing: Vec<_> = tools
+        .iter()
+        .filter(|t| {
+            !Command::new("sh")
+                .args(["-c", &format!("command -v {t}")])
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+        .collect();
+    if missing.is_empty() {
+        return true;
+    }
+    let msg = format!(
+        "window test did not run: {missing:?} not installed (apt-get install xvfb xauth mesa-vulkan-drivers xdotool)"
+    );
+    assert!(std::env::var_os("TVDSIM_REQUIRE_WINDOW").is_none(), "{msg}");
+    eprintln!("{msg}");
+    false
 }
 
 struct Picture {
@@ -58,12 +84,10 @@ impl Picture {
 
 #[test]
 fn the_window_renders_the_pad_the_car_and_the_lever_panel() {
-    if !xvfb_available() {
-        let msg = "window test did not run: xvfb-run is not installed (apt-get install xvfb mesa-vulkan-drivers)";
-        assert!(std::env::var_os("TVDSIM_REQUIRE_WINDOW").is_none(), "{msg}");
-        eprintln!("{msg}");
+    if !tools_available(&["xvfb-run"]) {
         return;
     }
+    let _window = one_window();
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("window.png");
     let out = Command::new("xvfb-run")
@@ -112,4 +136,127 @@ fn the_window_renders_the_pad_the_car_and_the_lever_panel() {
     assert!(car > 0.15, "car {car}");
     assert!(panel > 0.4, "panel {panel}");
     assert!(lever > 0.001, "lever line {lever}");
+}
+
+/// Real key presses into the real window: drive off, start recording with V mid-drive, steer,
+/// switch B1 on, reset with R, drive again, switch B2 on, stop recording with V, quit with Esc.
+const KEYBOARD_DRIVE: &str = r#"
+"$0" drive > drive.log 2>&1 &
+pid=$!
+for i in $(seq 1 240); do xdotool search --name tvdsim >/dev/null 2>&1 && break; sleep 0.5; done
+sleep 5
+xdotool windowfocus "$(xdotool search --name tvdsim | head -1)"
+for k in Up Up Up Up Up Up; do xdotool key $k; sleep 0.5; done
+sleep 2
+xdotool key v; sleep 1
+xdotool keydown Left; sleep 1.5; xdotool keyup Left; sleep 1
+xdotool key 1; sleep 3
+xdotool key r; sleep 3
+xdotool key Up; sleep 0.5; xdotool key Up; sleep 2
+xdotool key 2; sleep 3
+xdotool key v; sleep 2
+xdotool key Escape
+wait $pid
+"#;
+
+#[test]
+fn a_keyboard_drive_recorded_in_the_window_re_simulates_bit_for_bit() {
+    use tvdsim::replay::Replay;
+    use tvdsim::sim::RunCause;
+    if !tools_available(&["xvfb-run", "xdotool"]) {
+        return;
+    }
+    let _window = one_window();
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1600x900x24", "sh", "-c", KEYBOARD_DRIVE])
+        .arg(env!("CARGO_BIN_EXE_tvdsim"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let log = std::fs::read_to_string(dir.path().join("drive.log")).unwrap_or_default();
+    assert!(out.status.success(), "drive failed: {log}");
+    let files: Vec<_> = std::fs::read_dir(dir.path().join("recordings"))
+        .unwrap_or_else(|e| panic!("no recordings folder ({e}): {log}"))
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let replay = Replay::read(&files[0]).unwrap();
+    let causes: Vec<_> = replay.segments.iter().map(|s| s.header.cause).collect();
+    assert_eq!(causes, [RunCause::Start, RunCause::Reset], "{log}");
+    let first = &replay.segments[0];
+    assert!(first.header.play_from_tick > 0, "recording started mid-drive");
+    assert!(
+        first.commands.iter().any(|(_, c)| c.actuator_n[0] > 0.0 && c.steer_deg > 0.0),
+        "B1 and the left steer reached the recording"
+    );
+    let second = &replay.segments[1];
+    assert!(second.commands.iter().any(|(_, c)| c.actuator_n[1] > 0.0));
+    let verify = Command::new(env!("CARGO_BIN_EXE_tvdsim"))
+        .args(["replay", "verify"])
+        .arg(&files[0])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&verify.stdout);
+    eprintln!("{said}");
+    assert!(
+        verify.status.success() && said.contains("bit for bit (2 segment(s)"),
+        "{said}{}",
+        String::from_utf8_lossy(&verify.stderr)
+    );
+}
+
+#[test]
+fn a_replay_plays_in_the_window_with_its_timeline_and_matches_the_recording() {
+    if !tools_available(&["xvfb-run"]) {
+        return;
+    }
+    let _window = one_window();
+    let dir = tempfile::tempdir().unwrap();
+    let shot = dir.path().join("replay.png");
+    // 8 s into the timeline is in the second segment (after the reset at 6.07 s): the playback
+    // restarts that segment and runs ahead to it
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1600x900x24"])
+        .arg(env!("CARGO_BIN_EXE_tvdsim"))
+        .args([
+            "replay",
+            "tests/replays/window_drive_with_reset.tvdr",
+            "--at",
+            "8",
+            "--after",
+            "9",
+            "--screenshot",
+        ])
+        .arg(&shot)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "replay failed: {err}");
+    let report = err
+        .lines()
+        .find(|l| l.starts_with("playback: "))
+        .unwrap_or_else(|| panic!("no playback report: {err}"));
+    eprintln!("{report}");
+    assert!(
+        report.starts_with("playback: segment 2/2 at ") && report.ends_with("no difference"),
+        "{report}"
+    );
+    let matched: usize = report
+        .split(", ")
+        .find_map(|p| p.strip_suffix(" recorded samples matched"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    assert!(matched >= 10, "{report}");
+    let p = Picture::load(&shot);
+    // the timeline window at the bottom of the 3-D view, with its green "matches" line
+    let timeline = p.share((0.48, 0.87), (0.84, 0.98), |r, g, b| {
+        r < 40 && g < 40 && b < 40
+    });
+    let green = p.share((0.48, 0.87), (0.95, 0.98), |r, g, b| {
+        g > 150 && r < 140 && b < 140
+    });
+    eprintln!("timeline {timeline:.3} green {green:.4}");
+    assert!(timeline > 0.5, "timeline panel {timeline}");
+    assert!(green > 0.005, "matching line {green}");
 }
