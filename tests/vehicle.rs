@@ -198,7 +198,7 @@ fn a_scene_can_load_its_tire_from_a_tir_file() {
 #[test]
 fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
     use tvdsim::sim::runner::{build_car, headless_app};
-    use tvdsim::sim::{Restart, SimClock, SimSettings, SimStatus, Telemetry};
+    use tvdsim::sim::{Restart, RunCause, SimClock, SimSettings, SimStatus, Telemetry};
     use tvdsim::vehicle::car::Car;
 
     let first = scene(DrivelineKind::OpenDiff);
@@ -212,6 +212,7 @@ fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
     app.world_mut().write_message(Restart {
         settings: SimSettings::new(second.clone()),
         car,
+        cause: RunCause::Settings,
     });
     app.update(); // the old car goes
     app.update(); // the new one starts

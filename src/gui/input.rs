@@ -53,7 +53,7 @@ pub const KEYS: &[(&str, &str)] = &[
 ];
 
 const STEER_RATE_DEGPS: f64 = 12.0;
-const MAX_STEER_DEG: f64 = 30.0;
+pub const MAX_STEER_DEG: f64 = 30.0;
 
 /// View, pause, time scale and single step: in every window, playback included.
 pub fn plugin(app: &mut App) {
@@ -82,9 +82,8 @@ fn driving_keys(
         KeyCode::Digit2,
         KeyCode::KeyT,
     ];
-    if *source == CommandSource::Timeline && keys.any_just_pressed(driving) {
-        *source = CommandSource::External;
-        manual.actuator_on = command.actuator_n.map(|f| f > 0.0);
+    if keys.any_just_pressed(driving) {
+        take_over(&mut source, &command, &mut manual);
     }
     if *source != CommandSource::External {
         return;
@@ -129,6 +128,22 @@ fn driving_keys(
         if keys.just_pressed(key) {
             manual.actuator_on[a] = !manual.actuator_on[a];
         }
+    }
+    set_actuators(&mut command, &manual);
+}
+
+/// The first driving input hands the command over from the scene's timeline, starting from the
+/// command in force (so a running maneuver's actuator states carry over).
+pub fn take_over(source: &mut CommandSource, command: &DriveCommand, manual: &mut Manual) {
+    if *source == CommandSource::Timeline {
+        *source = CommandSource::External;
+        manual.actuator_on = command.actuator_n.map(|f| f > 0.0);
+    }
+}
+
+/// Each actuator's press-on force: its slider's force while it is on, zero while it is off.
+pub fn set_actuators(command: &mut DriveCommand, manual: &Manual) {
+    for a in 0..2 {
         command.actuator_n[a] = if manual.actuator_on[a] {
             manual.actuator_force_n[a]
         } else {

@@ -3,6 +3,7 @@
 
 pub mod camera;
 pub mod controls;
+pub mod gamepad;
 pub mod input;
 pub mod lever;
 pub mod pad;
@@ -42,6 +43,7 @@ impl Plugin for GuiPlugin {
             vehicle_visual::plugin,
             camera::plugin,
             input::plugin,
+            gamepad::view_plugin,
             panels::plugin,
             screenshot::plugin,
         ));
@@ -49,7 +51,12 @@ impl Plugin for GuiPlugin {
         if app.world().contains_resource::<playback::Playback>() {
             app.add_plugins(playback::plugin);
         } else {
-            app.add_plugins((controls::plugin, input::driving_plugin, recording::plugin));
+            app.add_plugins((
+                controls::plugin,
+                input::driving_plugin,
+                gamepad::driving_plugin,
+                recording::plugin,
+            ));
         }
     }
 }

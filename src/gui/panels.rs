@@ -199,6 +199,11 @@ fn draw_panels(
             for (k, what) in KEYS {
                 ui.monospace(format!("{k:<14} {what}"));
             }
+            ui.separator();
+            ui.label("gamepad");
+            for (b, what) in super::gamepad::BUTTONS {
+                ui.monospace(format!("{b:<14} {what}"));
+            }
         });
     Ok(())
 }
