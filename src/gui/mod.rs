@@ -11,6 +11,7 @@ pub mod panels;
 pub mod playback;
 pub mod recording;
 pub mod screenshot;
+pub mod stepping;
 pub mod vehicle_visual;
 
 use std::path::PathBuf;
@@ -46,6 +47,7 @@ impl Plugin for GuiPlugin {
             gamepad::view_plugin,
             panels::plugin,
             screenshot::plugin,
+            stepping::plugin,
         ));
         // A replay plays its recorded commands: no driving, no editing, no recording of it.
         if app.world().contains_resource::<playback::Playback>() {
@@ -66,12 +68,26 @@ pub fn display_available() -> bool {
     std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
 }
 
-/// Physics per frame is cheap (about 0.3 ms a tick), so a slow frame (software rendering draws
-/// 1-2 frames a second) should not slow the simulation: the virtual clock may advance up to one
-/// second per frame instead of Bevy's default 250 ms, which keeps real time down to 1 fps. Beyond
-/// that the simulation slows rather than freezing the window with a burst of catch-up ticks.
-fn allow_slow_frames(mut time: ResMut<Time<Virtual>>) {
-    time.set_max_delta(std::time::Duration::from_secs(1));
+
+/// The physics tick is far too little work to share between threads (the hand-offs cost more
+/// than the systems), and software rendering wants the cores: the fixed-step schedules run on
+/// one thread, as in the headless runner.
+fn single_threaded_physics(app: &mut App) {
+    use bevy::app::{FixedFirst, FixedLast, FixedPostUpdate, FixedPreUpdate, FixedUpdate};
+    use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+    let labels = [
+        FixedFirst.intern(),
+        FixedPreUpdate.intern(),
+        FixedUpdate.intern(),
+        FixedPostUpdate.intern(),
+        FixedLast.intern(),
+    ];
+    let mut schedules = app.world_mut().resource_mut::<Schedules>();
+    for label in labels {
+        if let Some(schedule) = schedules.get_mut(label) {
+            schedule.set_executor(SingleThreadedExecutor::new());
+        }
+    }
 }
 
 /// Opens the simulator window on a scene, or on a replay's first segment for playback; returns
@@ -103,7 +119,7 @@ pub fn run_window(
     if let Some(p) = playback {
         app.insert_resource(p);
     }
-    app.add_plugins(GuiPlugin)
-    .add_systems(Startup, allow_slow_frames);
+    app.add_plugins(GuiPlugin);
+    single_threaded_physics(&mut app);
     app.run()
 }

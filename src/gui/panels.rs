@@ -16,6 +16,8 @@ use crate::vehicle::car::Car;
 
 /// Seconds of history in the strip charts.
 const PLOT_WINDOW_S: f64 = 10.0;
+/// Wall seconds over which the HUD's real-time factor is taken.
+const RTF_WINDOW_S: f64 = 3.0;
 
 pub fn plugin(app: &mut App) {
     if !app.is_plugin_added::<FrameTimeDiagnosticsPlugin>() {
@@ -46,17 +48,22 @@ fn draw_panels(
     clock: Res<SimClock>,
     playback: Option<Res<super::playback::Playback>>,
     diagnostics: Res<DiagnosticsStore>,
-    mut rtf: Local<(u64, f64)>,
+    timing: Res<super::stepping::PhysicsTiming>,
+    mut recent_ticks: Local<std::collections::VecDeque<(f64, u64)>>,
 ) -> Result {
-    // real-time factor of the window: simulated seconds per wall second, smoothed over frames
-    let (last_tick, smoothed) = *rtf;
-    let dt_real = real.delta_secs_f64();
-    if dt_real > 0.0 && clock.tick >= last_tick {
-        let inst = (clock.tick - last_tick) as f64 * settings.dt_s() / dt_real;
-        *rtf = (clock.tick, 0.9 * smoothed + 0.1 * inst);
-    } else {
-        *rtf = (clock.tick, smoothed);
+    // real-time factor of the window: simulated over wall seconds in the last few wall seconds
+    let now_s = real.elapsed_secs_f64();
+    if recent_ticks.back().is_some_and(|&(_, t)| t > clock.tick) {
+        recent_ticks.clear(); // a restart
     }
+    recent_ticks.push_back((now_s, clock.tick));
+    while recent_ticks.len() > 2 && recent_ticks[0].0 < now_s - RTF_WINDOW_S {
+        recent_ticks.pop_front();
+    }
+    let rtf = match (recent_ticks.front(), recent_ticks.back()) {
+        (Some(&(t0, k0)), Some(&(t1, k1))) if t1 > t0 => (k1 - k0) as f64 * settings.dt_s() / (t1 - t0),
+        _ => 0.0,
+    };
     let ctx = contexts.ctx_mut()?;
     let Ok(car) = cars.single() else {
         return Ok(());
@@ -171,7 +178,17 @@ fn draw_panels(
                 fps,
                 time.relative_speed_f64(),
                 if time.is_paused() { " (paused)" } else { "" },
-                rtf.1
+                rtf
+            ));
+            ui.monospace(format!(
+                "physics {:.1} ms/frame, {:.0} us/tick{}",
+                timing.last_frame_physics_s * 1e3,
+                timing.tick_cost_s * 1e6,
+                if timing.budget_limited {
+                    "  (at its budget: slower than asked)"
+                } else {
+                    ""
+                }
             ));
             let outcome = if status.diverged_at_s.is_some() {
                 "diverged"
