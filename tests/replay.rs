@@ -258,3 +258,40 @@ fn a_version_1_file_still_reads_as_one_segment() {
     assert_eq!(seg.header.play_from_tick, 0);
     assert!(seg.samples.len() > 100 && seg.commands.len() > 2);
 }
+
+#[test]
+fn a_ten_minute_drive_is_a_few_megabytes() {
+    use tvdsim::replay::record::Recording;
+    use tvdsim::sim::command::{CommandSource, DriveCommand};
+    use tvdsim::sim::runner::{build_car, headless_app};
+    use tvdsim::sim::SimClock;
+
+    let mut s = small_scene();
+    s.duration_s = 900.0;
+    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
+    app.insert_resource(Recording::new(20))
+        .insert_resource(CommandSource::External);
+    // a new command every 100 ms update: steering weaving, an actuator switching every 5 s
+    for k in 0..6000 {
+        let t = k as f64 * 0.1;
+        app.insert_resource(DriveCommand {
+            target_speed_kmh: 50.0,
+            steer_deg: 3.0 * (0.5 * t).sin(),
+            actuator_n: [if (k / 50) % 2 == 0 { 0.0 } else { 7200.0 }, 0.0],
+            throttle: None,
+        });
+        app.update();
+    }
+    let tick = app.world().resource::<SimClock>().tick;
+    let replay = app.world().resource::<Recording>().to_replay(tick);
+    let simulated_s = tick as f64 * 0.005;
+    let bytes = replay.to_bytes().len();
+    eprintln!(
+        "{simulated_s:.0} s simulated: {} commands, {} samples, {:.2} MB",
+        replay.segments[0].commands.len(),
+        replay.segments[0].samples.len(),
+        bytes as f64 / 1e6
+    );
+    assert!(simulated_s > 595.0, "{simulated_s}");
+    assert!(bytes < 3_000_000, "{bytes} bytes for ten minutes");
+}

@@ -13,6 +13,7 @@ use crate::driveline::gearsets::RavRatios;
 use crate::scene::schema::Scene;
 use crate::sim::command::{CommandSource, DriveCommand};
 use crate::sim::runner::build_car;
+use super::file_browser::FileBrowser;
 use crate::sim::{Restart, RunCause, SimSettings};
 
 /// What the panel edits before it is applied with a restart.
@@ -22,6 +23,7 @@ pub struct Editor {
     pub scene_dir: PathBuf,
     pub scene_path: String,
     pub message: String,
+    pub browser: FileBrowser,
 }
 
 pub fn plugin(app: &mut App) {
@@ -35,6 +37,14 @@ fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
         scene_dir: PathBuf::from("."),
         scene_path: String::new(),
         message: String::new(),
+        browser: FileBrowser::new(
+            if Path::new("scenes").is_dir() {
+                PathBuf::from("scenes")
+            } else {
+                PathBuf::from(".")
+            },
+            &["ron"],
+        ),
     });
 }
 
@@ -176,21 +186,33 @@ fn control_panel(
             ui.horizontal(|ui| {
                 ui.label("scene file");
                 ui.text_edit_singleline(&mut ed.scene_path);
+                if ui.button("Browse...").clicked() {
+                    ed.browser.open = true;
+                }
                 if ui.button("Load").clicked() {
-                    let path = Path::new(&ed.scene_path).to_path_buf();
-                    match crate::scene::load::load_scene(&path) {
-                        Ok(scene) => {
-                            ed.scene = scene;
-                            ed.scene_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-                            apply(ed, &mut restarts, RunCause::Scene);
-                        }
-                        Err(e) => ed.message = e.to_string(),
-                    }
+                    load(ed, &mut restarts);
                 }
             });
             if !ed.message.is_empty() {
                 ui.label(&ed.message);
             }
         });
+    if let Some(path) = editor.browser.show(ctx, "Open a scene") {
+        editor.scene_path = path.display().to_string();
+        load(&mut editor, &mut restarts);
+    }
     Ok(())
+}
+
+/// Loads the scene file named in the editor and restarts on it, or says what is wrong with it.
+fn load(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
+    let path = Path::new(&editor.scene_path).to_path_buf();
+    match crate::scene::load::load_scene(&path) {
+        Ok(scene) => {
+            editor.scene = scene;
+            editor.scene_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            apply(editor, restarts, RunCause::Scene);
+        }
+        Err(e) => editor.message = e.to_string(),
+    }
 }

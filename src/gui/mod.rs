@@ -3,6 +3,7 @@
 
 pub mod camera;
 pub mod controls;
+pub mod file_browser;
 pub mod gamepad;
 pub mod input;
 pub mod lever;

@@ -87,10 +87,16 @@ fn draw_panels(
             ui.heading(format!("{} driveline", car.driveline.kind));
             lever_panel(ui, &car.driveline);
             ui.separator();
-            let plot = |ui: &mut egui::Ui, id: &str, lines: Vec<Line>| {
-                Plot::new(id.to_string())
+            // `span`: the y range always shown, so numerical noise around zero is not blown up
+            // to fill the strip
+            let plot = |ui: &mut egui::Ui, id: &str, span: Option<[f64; 2]>, lines: Vec<Line>| {
+                let mut p = Plot::new(id.to_string())
                     .height(120.0)
-                    .legend(Legend::default())
+                    .legend(Legend::default());
+                if let Some([lo, hi]) = span {
+                    p = p.include_y(lo).include_y(hi);
+                }
+                p
                     .show(ui, |p| {
                         for l in lines {
                             p.line(l);
@@ -101,6 +107,7 @@ fn draw_panels(
             plot(
                 ui,
                 "omega",
+                None,
                 ["fl", "fr", "rl", "rr"]
                     .iter()
                     .enumerate()
@@ -111,6 +118,7 @@ fn draw_panels(
             plot(
                 ui,
                 "forces",
+                None,
                 vec![
                     strip(recent, "rl Fx", |s| s.wheels[2].fx_n),
                     strip(recent, "rr Fx", |s| s.wheels[3].fx_n),
@@ -122,6 +130,7 @@ fn draw_panels(
             plot(
                 ui,
                 "yaw",
+                Some([-1.0, 1.0]),
                 vec![
                     strip(recent, "yaw rate", |s| s.yaw_rate_degps),
                     strip(recent, "a_y", |s| s.lateral_accel_mps2),

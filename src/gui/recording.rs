@@ -153,7 +153,7 @@ fn record_panel(
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     egui::Window::new("Recording")
-        .anchor(egui::Align2::CENTER_TOP, [280.0, 10.0])
+        .anchor(egui::Align2::LEFT_TOP, [880.0, 10.0])
         .resizable(false)
         .title_bar(false)
         .show(ctx, |ui| {
