@@ -326,7 +326,6 @@ pub fn drive(
     after_s: f64,
     record: Option<PathBuf>,
 ) -> Result<(), Exit> {
-    check_window_args(after_s)?;
     if let Some(f) = &record
         && f.exists()
     {
@@ -335,6 +334,7 @@ pub fn drive(
             f.display()
         )));
     }
+    check_window_args(after_s)?;
     let (scene, dir) = match scene {
         Some(p) => (load_scenes(&[p.to_path_buf()])?.remove(0), scene_dir(p)),
         None => (
@@ -346,6 +346,7 @@ pub fn drive(
             PathBuf::from("."),
         ),
     };
+    let scene = scene.with_files_from(&dir);
     let car = crate::sim::runner::build_car(&scene, &dir)?;
     window_result(crate::gui::run_window(
         scene,

@@ -317,7 +317,11 @@ fn paper_table4_covers_every_speed_and_steer_case() {
 
 #[test]
 fn without_a_display_the_window_commands_say_so_in_one_line() {
-    for args in [vec![], vec!["drive", "scenes/everyday/straight_launch.ron"]] {
+    for args in [
+        vec![],
+        vec!["drive", "scenes/everyday/straight_launch.ron"],
+        vec!["replay", "tests/replays/rav_step_steer.tvdr"],
+    ] {
         let out = Command::new(env!("CARGO_BIN_EXE_tvdsim"))
             .args(&args)
             .env_remove("DISPLAY")
@@ -332,4 +336,36 @@ fn without_a_display_the_window_commands_say_so_in_one_line() {
             "{err}"
         );
     }
+}
+
+#[test]
+fn replay_usage_errors_and_an_existing_record_file_exit_2_and_keep_the_file() {
+    let out = tvdsim(&["replay"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give a FILE to play"));
+    let out = tvdsim(&["replay", "tests/replays/rav_step_steer.tvdr", "--at", "-1"]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    // a broken replay is refused before any window opens
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.tvdr");
+    std::fs::write(&bad, b"TVDSIMRP").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_tvdsim"))
+        .arg("replay")
+        .arg(&bad)
+        .env_remove("DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.tvdr: byte"));
+    // a recording never goes over an existing file
+    let keep = dir.path().join("keep.tvdr");
+    std::fs::write(&keep, b"mine").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_tvdsim"))
+        .args(["drive", "--record"])
+        .arg(&keep)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("never overwritten"));
+    assert_eq!(std::fs::read(&keep).unwrap(), b"mine");
 }

@@ -179,10 +179,10 @@ fn a_corrupted_file_gives_exit_code_2_and_says_where() {
 /// panel, all logged by one recorder in one app.
 fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     use tvdsim::driveline::DrivelineKind;
+    use tvdsim::replay::record::Recording;
     use tvdsim::sim::command::{CommandSource, DriveCommand};
     use tvdsim::sim::runner::{build_car, headless_app};
     use tvdsim::sim::{Restart, RunCause, SimClock, SimSettings};
-    use tvdsim::replay::record::Recording;
 
     let mut first = small_scene();
     first.duration_s = 60.0;
@@ -229,7 +229,10 @@ fn a_drive_with_resets_and_settings_changes_re_simulates_segment_by_segment() {
     use tvdsim::sim::RunCause;
     let replay = drive_with_a_reset_and_a_driveline_change();
     let causes: Vec<_> = replay.segments.iter().map(|s| s.header.cause).collect();
-    assert_eq!(causes, [RunCause::Start, RunCause::Reset, RunCause::Settings]);
+    assert_eq!(
+        causes,
+        [RunCause::Start, RunCause::Reset, RunCause::Settings]
+    );
     for seg in &replay.segments {
         assert!(seg.samples.len() >= 5, "{} samples", seg.samples.len());
         assert_eq!(seg.header.end_tick, seg.samples.last().map(|s| s.tick));
@@ -262,9 +265,9 @@ fn a_version_1_file_still_reads_as_one_segment() {
 #[test]
 fn a_ten_minute_drive_is_a_few_megabytes() {
     use tvdsim::replay::record::Recording;
+    use tvdsim::sim::SimClock;
     use tvdsim::sim::command::{CommandSource, DriveCommand};
     use tvdsim::sim::runner::{build_car, headless_app};
-    use tvdsim::sim::SimClock;
 
     let mut s = small_scene();
     s.duration_s = 900.0;
@@ -294,4 +297,82 @@ fn a_ten_minute_drive_is_a_few_megabytes() {
     );
     assert!(simulated_s > 595.0, "{simulated_s}");
     assert!(bytes < 3_000_000, "{bytes} bytes for ten minutes");
+}
+
+#[test]
+fn a_scene_with_its_own_tire_file_replays_from_any_working_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        "assets/tires/pac2002_205_60R15.tir",
+        dir.path().join("my.tir"),
+    )
+    .unwrap();
+    let scene = dir.path().join("s.ron");
+    std::fs::write(
+        &scene,
+        r#"(name: "own-tire", duration_s: 0.5, maneuver: (launch_s: 0.3), tire: (file: "my.tir"))"#,
+    )
+    .unwrap();
+    let replay = dir.path().join("s.tvdr");
+    let bin = env!("CARGO_BIN_EXE_tvdsim");
+    succeeds(
+        Command::new(bin)
+            .args(["run", "--quiet", "--out"])
+            .arg(dir.path().join("out"))
+            .arg(&scene)
+            .arg("--record")
+            .arg(&replay),
+    );
+    // verified from the repository root, not the scene's folder
+    succeeds(Command::new(bin).args(["replay", "verify"]).arg(&replay));
+}
+
+/// Runs a command that must succeed; its stderr is the failure message otherwise.
+fn succeeds(cmd: &mut Command) -> std::process::Output {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn a_replay_with_a_reset_exports_one_csv_per_segment() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("drive.csv");
+    succeeds(
+        Command::new(env!("CARGO_BIN_EXE_tvdsim"))
+            .args([
+                "replay",
+                "export",
+                "tests/replays/window_drive_with_reset.tvdr",
+                "--csv",
+            ])
+            .arg(&csv),
+    );
+    let first = std::fs::read_to_string(&csv).unwrap();
+    let second = std::fs::read_to_string(dir.path().join("drive-seg2.csv")).unwrap();
+    let header = |s: &str| s.lines().next().unwrap().to_string();
+    assert_eq!(
+        header(&first),
+        header(&second),
+        "same driveline, same columns"
+    );
+    assert!(header(&first).starts_with("t_s,"), "{}", header(&first));
+    // the reset segment starts again at the launch, the first one ran on past it
+    let time_of = |line: Option<&str>| -> f64 {
+        line.and_then(|l| l.split(',').next())
+            .and_then(|t| t.parse().ok())
+            .expect("a time")
+    };
+    let t0 = |s: &str| time_of(s.lines().nth(1));
+    let t_end = |s: &str| time_of(s.lines().last());
+    assert!(
+        t0(&second) < -5.0 && t_end(&first) > t_end(&second),
+        "{} {}",
+        t0(&second),
+        t_end(&first)
+    );
 }

@@ -169,7 +169,14 @@ fn a_keyboard_drive_recorded_in_the_window_re_simulates_bit_for_bit() {
     let _window = one_window();
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1600x900x24", "sh", "-c", KEYBOARD_DRIVE])
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1600x900x24",
+            "sh",
+            "-c",
+            KEYBOARD_DRIVE,
+        ])
         .arg(env!("CARGO_BIN_EXE_tvdsim"))
         .current_dir(dir.path())
         .output()
@@ -185,9 +192,15 @@ fn a_keyboard_drive_recorded_in_the_window_re_simulates_bit_for_bit() {
     let causes: Vec<_> = replay.segments.iter().map(|s| s.header.cause).collect();
     assert_eq!(causes, [RunCause::Start, RunCause::Reset], "{log}");
     let first = &replay.segments[0];
-    assert!(first.header.play_from_tick > 0, "recording started mid-drive");
     assert!(
-        first.commands.iter().any(|(_, c)| c.actuator_n[0] > 0.0 && c.steer_deg > 0.0),
+        first.header.play_from_tick > 0,
+        "recording started mid-drive"
+    );
+    assert!(
+        first
+            .commands
+            .iter()
+            .any(|(_, c)| c.actuator_n[0] > 0.0 && c.steer_deg > 0.0),
         "B1 and the left steer reached the recording"
     );
     let second = &replay.segments[1];

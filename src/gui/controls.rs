@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
+use super::file_browser::FileBrowser;
 use super::input::Manual;
 use crate::driveline::DrivelineKind;
 use crate::driveline::configs::{RavConfig, analyse};
@@ -13,7 +14,6 @@ use crate::driveline::gearsets::RavRatios;
 use crate::scene::schema::Scene;
 use crate::sim::command::{CommandSource, DriveCommand};
 use crate::sim::runner::build_car;
-use super::file_browser::FileBrowser;
 use crate::sim::{Restart, RunCause, SimSettings};
 
 /// What the panel edits before it is applied with a restart.
@@ -57,7 +57,7 @@ fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunC
     match build_car(&editor.scene, &editor.scene_dir) {
         Ok(car) => {
             restarts.write(Restart {
-                settings: SimSettings::new(editor.scene.clone()),
+                settings: SimSettings::new(editor.scene.with_files_from(&editor.scene_dir)),
                 car,
                 cause,
             });

@@ -63,7 +63,8 @@ impl FileBrowser {
     }
 
     pub fn go_to(&mut self, dir: PathBuf) {
-        self.listing = list_dir(&dir, self.extensions).map_err(|e| format!("{}: {e}", dir.display()));
+        self.listing =
+            list_dir(&dir, self.extensions).map_err(|e| format!("{}: {e}", dir.display()));
         self.dir_text = dir.display().to_string();
         self.dir = dir;
     }

@@ -63,7 +63,9 @@ fn gamepad_driving(
             GamepadButton::South,
             GamepadButton::East,
         ];
-        if steer.is_some() || pedals.is_some() || pad.get_just_pressed().any(|b| buttons.contains(b))
+        if steer.is_some()
+            || pedals.is_some()
+            || pad.get_just_pressed().any(|b| buttons.contains(b))
         {
             take_over(&mut source, &command, &mut manual);
         }
@@ -189,7 +191,10 @@ mod tests {
     #[test]
     fn the_stick_steers_the_triggers_drive_and_the_buttons_switch_actuators() {
         let (mut app, pad) = app_with_a_pad();
-        assert_eq!(*app.world().resource::<CommandSource>(), CommandSource::Timeline);
+        assert_eq!(
+            *app.world().resource::<CommandSource>(),
+            CommandSource::Timeline
+        );
         axis(&mut app, pad, GamepadAxis::LeftStickX, -0.5);
         button(&mut app, pad, GamepadButton::RightTrigger2, 0.75);
         button(&mut app, pad, GamepadButton::South, 1.0);

@@ -69,7 +69,6 @@ pub fn display_available() -> bool {
     std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
 }
 
-
 /// The physics tick is far too little work to share between threads (the hand-offs cost more
 /// than the systems), and software rendering wants the cores: the fixed-step schedules run on
 /// one thread, as in the headless runner.

@@ -61,13 +61,14 @@ fn draw_panels(
         recent_ticks.pop_front();
     }
     let rtf = match (recent_ticks.front(), recent_ticks.back()) {
-        (Some(&(t0, k0)), Some(&(t1, k1))) if t1 > t0 => (k1 - k0) as f64 * settings.dt_s() / (t1 - t0),
+        (Some(&(t0, k0)), Some(&(t1, k1))) if t1 > t0 => {
+            (k1 - k0) as f64 * settings.dt_s() / (t1 - t0)
+        }
         _ => 0.0,
     };
     let ctx = contexts.ctx_mut()?;
-    let Ok(car) = cars.single() else {
-        return Ok(());
-    };
+    // between the two frames of a restart there is no car: the panels stay, without the lever
+    let car = cars.single().ok();
     let history = &telemetry.history;
     let now = history.last().map_or(0.0, |s| s.t_s);
     let from = history.partition_point(|s| s.t_s < now - PLOT_WINDOW_S);
@@ -84,8 +85,15 @@ fn draw_panels(
     egui::Panel::left("lever")
         .default_size(560.0)
         .show(&mut viewport, |ui| {
-            ui.heading(format!("{} driveline", car.driveline.kind));
-            lever_panel(ui, &car.driveline);
+            match car {
+                Some(car) => {
+                    ui.heading(format!("{} driveline", car.driveline.kind));
+                    lever_panel(ui, &car.driveline);
+                }
+                None => {
+                    ui.heading("restarting...");
+                }
+            }
             ui.separator();
             // `span`: the y range always shown, so numerical noise around zero is not blown up
             // to fill the strip
@@ -96,12 +104,11 @@ fn draw_panels(
                 if let Some([lo, hi]) = span {
                     p = p.include_y(lo).include_y(hi);
                 }
-                p
-                    .show(ui, |p| {
-                        for l in lines {
-                            p.line(l);
-                        }
-                    });
+                p.show(ui, |p| {
+                    for l in lines {
+                        p.line(l);
+                    }
+                });
             };
             ui.label("wheel speeds (rad/s)");
             plot(

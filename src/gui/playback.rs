@@ -237,7 +237,14 @@ fn await_restart(
     if pb.awaiting.is_some_and(|g| generation.0 >= g) {
         pb.awaiting = None;
         if let Some(p) = pb.start_at.take() {
-            seek(&mut pb, p, &clock, &generation, &mut restarts, &mut commands);
+            seek(
+                &mut pb,
+                p,
+                &clock,
+                &generation,
+                &mut restarts,
+                &mut commands,
+            );
         }
     }
 }
@@ -286,7 +293,14 @@ fn next_segment(
         && k + 1 < pb.replay.segments.len()
     {
         let from = pb.replay.segments[k + 1].header.play_from_tick;
-        start_segment(&mut pb, k + 1, from, &generation, &mut restarts, &mut commands);
+        start_segment(
+            &mut pb,
+            k + 1,
+            from,
+            &generation,
+            &mut restarts,
+            &mut commands,
+        );
     }
 }
 
@@ -456,7 +470,10 @@ fn timeline_panel(
                         for e in &pb.events {
                             let p = pb.position(e.segment, e.tick);
                             if ui
-                                .selectable_label(false, format!("{:8.2} s  {}", p as f64 * dt, e.label))
+                                .selectable_label(
+                                    false,
+                                    format!("{:8.2} s  {}", p as f64 * dt, e.label),
+                                )
                                 .clicked()
                             {
                                 goto = Some(p);
@@ -485,7 +502,14 @@ fn timeline_panel(
             }
         });
     if let Some(p) = goto {
-        seek(&mut pb, p.min(total), &clock, &generation, &mut restarts, &mut commands);
+        seek(
+            &mut pb,
+            p.min(total),
+            &clock,
+            &generation,
+            &mut restarts,
+            &mut commands,
+        );
     }
     Ok(())
 }
@@ -498,7 +522,12 @@ mod tests {
     use crate::sim::RunCause;
     use crate::sim::command::DriveCommand;
 
-    fn segment(cause: RunCause, from: u64, end: u64, commands: Vec<(u64, DriveCommand)>) -> Segment {
+    fn segment(
+        cause: RunCause,
+        from: u64,
+        end: u64,
+        commands: Vec<(u64, DriveCommand)>,
+    ) -> Segment {
         Segment {
             header: SegmentHeader {
                 scene: Scene::default(),
@@ -524,9 +553,18 @@ mod tests {
                     RunCause::Start,
                     100,
                     300,
-                    vec![(0, DriveCommand::default()), (50, on), (150, DriveCommand::default())],
+                    vec![
+                        (0, DriveCommand::default()),
+                        (50, on),
+                        (150, DriveCommand::default()),
+                    ],
                 ),
-                segment(RunCause::Reset, 0, 400, vec![(0, DriveCommand::default()), (10, on)]),
+                segment(
+                    RunCause::Reset,
+                    0,
+                    400,
+                    vec![(0, DriveCommand::default()), (10, on)],
+                ),
             ],
         };
         Playback::new(replay, "x.tvdr".into(), 0.0)

@@ -64,17 +64,21 @@ fn stop(rec: &mut Recording, state: &mut RecordState, clock: &SimClock) {
         return;
     };
     let mut replay = rec.to_replay(clock.tick);
-    replay.segments.drain(..first_segment.min(replay.segments.len()));
+    replay
+        .segments
+        .drain(..first_segment.min(replay.segments.len()));
     if let Some(first) = replay.segments.first_mut() {
         first.header.play_from_tick = from_tick;
     }
     rec.keep_finished = false;
     let keep_from = rec.segments.len().saturating_sub(1);
     rec.segments.drain(..keep_from);
-    let path = state
-        .target
-        .take()
-        .unwrap_or_else(|| new_recording_path(std::path::Path::new(RECORDINGS_DIR), std::time::SystemTime::now()));
+    let path = state.target.take().unwrap_or_else(|| {
+        new_recording_path(
+            std::path::Path::new(RECORDINGS_DIR),
+            std::time::SystemTime::now(),
+        )
+    });
     let written = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())

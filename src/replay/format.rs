@@ -207,9 +207,8 @@ impl Replay {
         let header_len = r.u32("the header length")? as usize;
         let header_at = r.pos;
         let header_bytes = r.take(header_len, "the header")?;
-        let bad_header = |e: serde_json::Error| {
-            r.error(header_at, format!("the header is not valid: {e}"))
-        };
+        let bad_header =
+            |e: serde_json::Error| r.error(header_at, format!("the header is not valid: {e}"));
         let header = if version == 1 {
             let v1: HeaderV1 = serde_json::from_slice(header_bytes).map_err(bad_header)?;
             HeaderV2 {
@@ -226,7 +225,10 @@ impl Replay {
             serde_json::from_slice(header_bytes).map_err(bad_header)?
         };
         if header.segments.is_empty() {
-            return Err(r.error(header_at, "the header lists no segment: nothing to replay".into()));
+            return Err(r.error(
+                header_at,
+                "the header lists no segment: nothing to replay".into(),
+            ));
         }
         let mut segments = Vec::with_capacity(header.segments.len().min(1024));
         for seg in header.segments {

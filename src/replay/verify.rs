@@ -20,6 +20,7 @@ pub fn sample_every_ticks(scene: &Scene) -> u64 {
 
 /// Runs a scene headless and returns its result with the replay of it.
 pub fn record_scene(scene: &Scene, scene_dir: &Path) -> anyhow::Result<(RunResult, Replay)> {
+    let scene = &scene.with_files_from(scene_dir);
     let every = sample_every_ticks(scene);
     let (result, mut app) = run_scene_with(
         scene,
@@ -90,11 +91,7 @@ pub fn first_divergence(replay: &Replay, resimulated: &[Vec<SampleRecord>]) -> O
         .find_map(|(k, (seg, new))| {
             segment_divergence(seg, new).map(|d| {
                 if many {
-                    format!(
-                        "segment {} ({}): {d}",
-                        k + 1,
-                        seg.header.cause.describe()
-                    )
+                    format!("segment {} ({}): {d}", k + 1, seg.header.cause.describe())
                 } else {
                     d
                 }
