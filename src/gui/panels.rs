@@ -42,7 +42,8 @@ fn draw_panels(
     status: Res<SimStatus>,
     command: Res<DriveCommand>,
     source: Res<CommandSource>,
-    camera: Res<CameraMode>,
+    mut camera: ResMut<CameraMode>,
+    mut forces: ResMut<super::vehicle_visual::ShowForces>,
     time: Res<Time<Virtual>>,
     real: Res<Time<Real>>,
     clock: Res<SimClock>,
@@ -188,9 +189,18 @@ fn draw_panels(
                     "keyboard"
                 }
             ));
+            ui.horizontal(|ui| {
+                ui.label("camera (C)");
+                for mode in [CameraMode::Chase, CameraMode::TopDown, CameraMode::orbit()] {
+                    let on = camera.label() == mode.label();
+                    if ui.selectable_label(on, mode.label()).clicked() && !on {
+                        *camera = mode;
+                    }
+                }
+                ui.checkbox(&mut forces.0, "force arrows (F)");
+            });
             ui.monospace(format!(
-                "camera {}   {:.1} fps   time x{:.2}{}   real time x{:.2}",
-                camera.label(),
+                "{:.1} fps   time x{:.2}{}   real time x{:.2}",
                 fps,
                 time.relative_speed_f64(),
                 if time.is_paused() { " (paused)" } else { "" },
