@@ -108,6 +108,20 @@ fn the_window_renders_the_pad_the_car_and_the_lever_panel() {
         "drive failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // slow software-rendered frames (about 0.6 s here) must not slow the simulation: each frame
+    // catches up with real time (up to 2 s per frame)
+    let err = String::from_utf8_lossy(&out.stderr);
+    let report = err
+        .lines()
+        .find(|l| l.starts_with("window: "))
+        .unwrap_or_else(|| panic!("no frame report: {err}"));
+    eprintln!("{report}");
+    let rtf: f64 = report
+        .rsplit_once("simulated x")
+        .and_then(|(_, r)| r.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("{report}"));
+    assert!(rtf > 0.95, "the simulation fell behind real time: {report}");
     let p = Picture::load(&shot);
     assert_eq!((p.width, p.height), (1600, 900));
     // sky: blue across the top of the 3-D view
