@@ -163,7 +163,7 @@ xdotool windowfocus "$(xdotool search --name tvdsim | head -1)"
 for k in Up Up Up Up Up Up; do xdotool key $k; sleep 0.5; done
 sleep 2
 xdotool key v; sleep 1
-xdotool keydown Left; sleep 1.5; xdotool keyup Left; sleep 1
+xdotool keydown Left; sleep 3; xdotool keyup Left; sleep 1
 xdotool key 1; sleep 3
 xdotool key r; sleep 3
 xdotool key Up; sleep 0.5; xdotool key Up; sleep 2
