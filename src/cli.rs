@@ -204,16 +204,7 @@ fn write_run_outputs(
     let stem = sanitize(&r.summary.scene);
     let csv_path = dir.join(format!("{stem}.csv"));
     let json_path = dir.join(format!("{stem}.json"));
-    let csv_tmp = dir.join(format!(".{stem}.csv.tmp"));
-    let file = std::fs::File::create(&csv_tmp).map_err(io)?;
-    crate::sim::csv_out::write_csv(
-        std::io::BufWriter::new(file),
-        &r.shaft_names,
-        &r.actuator_names,
-        &r.history,
-    )
-    .map_err(|e| Exit::Failure(format!("{}: {e}", csv_path.display())))?;
-    std::fs::rename(&csv_tmp, &csv_path).map_err(io)?;
+    write_run_csv(r, &csv_path)?;
     let json =
         serde_json::to_string_pretty(&r.summary).map_err(|e| Exit::Failure(e.to_string()))?;
     std::fs::write(&json_path, json + "\n").map_err(io)?;
@@ -487,6 +478,23 @@ pub fn replay_verify(file: &Path) -> Result<(), Exit> {
     }
 }
 
+/// A run's time series as CSV at `path`, written beside it first and renamed into place, so a
+/// failed write never leaves a partial file under the real name.
+fn write_run_csv(r: &crate::sim::runner::RunResult, path: &Path) -> Result<(), Exit> {
+    let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("{}: {e}", path.display()));
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
+    crate::sim::csv_out::write_csv(
+        std::io::BufWriter::new(file),
+        &r.shaft_names,
+        &r.actuator_names,
+        &r.history,
+    )
+    .map_err(|e| fail(&e))?;
+    std::fs::rename(&tmp, path).map_err(|e| fail(&e))
+}
+
 /// The CSV file of segment `k` (0-based): `OUT` for the first, `OUT` with `-segN` before the
 /// extension for the others, since each segment may be a different driveline with other columns.
 pub fn segment_csv_path(out: &Path, k: usize) -> PathBuf {
@@ -506,15 +514,7 @@ pub fn replay_export(file: &Path, csv_path: &Path) -> Result<(), Exit> {
     let runs = crate::replay::verify::resimulate(&replay)?;
     for (k, (result, _)) in runs.iter().enumerate() {
         let path = segment_csv_path(csv_path, k);
-        let io = |e: std::io::Error| Exit::Failure(format!("{}: {e}", path.display()));
-        let out = std::fs::File::create(&path).map_err(io)?;
-        crate::sim::csv_out::write_csv(
-            std::io::BufWriter::new(out),
-            &result.shaft_names,
-            &result.actuator_names,
-            &result.history,
-        )
-        .map_err(|e| Exit::Failure(format!("{}: {e}", path.display())))?;
+        write_run_csv(result, &path)?;
         eprintln!(
             "wrote {} (segment {}: {})",
             path.display(),

@@ -10,10 +10,10 @@ use bevy::input::gamepad::{Gamepad, GamepadAxis, GamepadButton};
 use bevy::prelude::*;
 
 use super::camera::CameraMode;
-use super::input::{MAX_STEER_DEG, Manual, set_actuators, take_over};
+use super::input::{MAX_STEER_DEG, Manual, ViewAction, reset, set_actuators, take_over};
 use super::vehicle_visual::ShowForces;
 use crate::sim::command::{CommandSource, DriveCommand};
-use crate::sim::{CarTemplate, Restart, RunCause, SimSettings};
+use crate::sim::{CarTemplate, Restart, SimSettings};
 
 /// Stick and trigger travel ignored around rest.
 const DEADZONE: f32 = 0.08;
@@ -70,11 +70,7 @@ fn gamepad_driving(
             take_over(&mut source, &command, &mut manual);
         }
         if pad.just_pressed(GamepadButton::Select) {
-            restarts.write(Restart {
-                settings: settings.clone(),
-                car: template.0.clone(),
-                cause: RunCause::Reset,
-            });
+            restarts.write(reset(&settings, &template));
         }
         if *source != CommandSource::External {
             continue;
@@ -117,17 +113,13 @@ fn gamepad_view(
     mut time: ResMut<Time<Virtual>>,
 ) {
     for pad in &pads {
-        if pad.just_pressed(GamepadButton::West) {
-            *camera = camera.next();
-        }
-        if pad.just_pressed(GamepadButton::North) {
-            forces.0 = !forces.0;
-        }
-        if pad.just_pressed(GamepadButton::Start) {
-            if time.is_paused() {
-                time.unpause();
-            } else {
-                time.pause();
+        for (button, action) in [
+            (GamepadButton::West, ViewAction::NextCamera),
+            (GamepadButton::North, ViewAction::ToggleForces),
+            (GamepadButton::Start, ViewAction::TogglePause),
+        ] {
+            if pad.just_pressed(button) {
+                action.apply(&mut camera, &mut forces, &mut time);
             }
         }
     }
@@ -143,6 +135,7 @@ mod tests {
     };
 
     use crate::scene::schema::Scene;
+    use crate::sim::RunCause;
     use crate::sim::runner::build_car;
 
     /// An app with bevy's input plugin, this mapping and one connected pad.

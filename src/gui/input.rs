@@ -152,6 +152,34 @@ pub fn set_actuators(command: &mut DriveCommand, manual: &Manual) {
     }
 }
 
+/// What the view keys and the gamepad's view buttons do, whichever device asked.
+#[derive(Debug, Clone, Copy)]
+pub enum ViewAction {
+    NextCamera,
+    ToggleForces,
+    TogglePause,
+}
+
+impl ViewAction {
+    pub fn apply(self, camera: &mut CameraMode, forces: &mut ShowForces, time: &mut Time<Virtual>) {
+        match self {
+            Self::NextCamera => *camera = camera.next(),
+            Self::ToggleForces => forces.0 = !forces.0,
+            Self::TogglePause if time.is_paused() => time.unpause(),
+            Self::TogglePause => time.pause(),
+        }
+    }
+}
+
+/// The scene in force, from its start, with a fresh car (R, or the gamepad's Select).
+pub fn reset(settings: &SimSettings, template: &CarTemplate) -> Restart {
+    Restart {
+        settings: settings.clone(),
+        car: template.0.clone(),
+        cause: RunCause::Reset,
+    }
+}
+
 fn view_keys(
     keys: Res<ButtonInput<KeyCode>>,
     mut camera: ResMut<CameraMode>,
@@ -159,17 +187,13 @@ fn view_keys(
     mut time: ResMut<Time<Virtual>>,
     mut exit: MessageWriter<AppExit>,
 ) {
-    if keys.just_pressed(KeyCode::KeyC) {
-        *camera = camera.next();
-    }
-    if keys.just_pressed(KeyCode::KeyF) {
-        forces.0 = !forces.0;
-    }
-    if keys.just_pressed(KeyCode::KeyP) {
-        if time.is_paused() {
-            time.unpause();
-        } else {
-            time.pause();
+    for (key, action) in [
+        (KeyCode::KeyC, ViewAction::NextCamera),
+        (KeyCode::KeyF, ViewAction::ToggleForces),
+        (KeyCode::KeyP, ViewAction::TogglePause),
+    ] {
+        if keys.just_pressed(key) {
+            action.apply(&mut camera, &mut forces, &mut time);
         }
     }
     if keys.just_pressed(KeyCode::BracketLeft) {
@@ -192,11 +216,7 @@ fn reset_key(
     mut restarts: MessageWriter<Restart>,
 ) {
     if keys.just_pressed(KeyCode::KeyR) {
-        restarts.write(Restart {
-            settings: settings.clone(),
-            car: template.0.clone(),
-            cause: RunCause::Reset,
-        });
+        restarts.write(reset(&settings, &template));
     }
 }
 

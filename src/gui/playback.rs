@@ -52,8 +52,6 @@ pub struct Playback {
     resume_after_seek: bool,
     /// The timeline position to go to once the first run is up (`--at`, or the recording's start).
     start_at: Option<u64>,
-    /// The timeline position being sought (shown while a seek or restart is under way).
-    pending_position: u64,
     /// Where the user drags the timeline slider to (the seek happens on release).
     scrub_s: Option<f64>,
 }
@@ -74,7 +72,6 @@ impl Playback {
             message: String::new(),
             resume_after_seek: true,
             start_at: None,
-            pending_position: 0,
             scrub_s: None,
         };
         let dt = SimSettings::new(pb.replay.segments[0].header.scene.clone()).dt_s();
@@ -100,6 +97,21 @@ impl Playback {
             .map(|s| s.end_tick().saturating_sub(s.header.play_from_tick))
             .sum();
         before + tick.saturating_sub(self.replay.segments[segment].header.play_from_tick)
+    }
+
+    /// Whether a restart or a run-ahead is under way.
+    pub fn seeking(&self) -> bool {
+        self.awaiting.is_some() || self.seek_to.is_some()
+    }
+
+    /// The timeline position to show: where a seek is going, else where the run is.
+    pub fn shown_position(&self, clock_tick: u64) -> u64 {
+        let tick = if self.seeking() {
+            self.seek_to.unwrap_or(0)
+        } else {
+            clock_tick
+        };
+        self.position(self.segment, tick)
     }
 
     /// The segment and tick at a timeline position; a segment's end is the next one's start.
@@ -206,7 +218,6 @@ fn start_segment(
     pb.segment = k;
     pb.awaiting = Some(generation.0 + 1);
     pb.seek_to = Some(tick).filter(|&t| t > 0);
-    pb.pending_position = pb.position(k, tick);
 }
 
 /// Goes to a timeline position: ahead in the same run, or a restart of the segment.
@@ -221,7 +232,6 @@ fn seek(
     let (k, tick) = pb.locate(position);
     if k == pb.segment && pb.awaiting.is_none() && tick >= clock.tick {
         pb.seek_to = Some(tick);
-        pb.pending_position = pb.position(k, tick);
     } else {
         start_segment(pb, k, tick, generation, restarts, commands);
     }
@@ -263,12 +273,7 @@ fn report_on_exit(
         "playback: segment {}/{} at {:.2} s of {:.2} s, {} recorded samples matched, {}",
         pb.segment + 1,
         pb.replay.segments.len(),
-        if pb.awaiting.is_some() {
-            pb.pending_position
-        } else {
-            pb.position(pb.segment, clock.tick)
-        } as f64
-            * settings.dt_s(),
+        pb.shown_position(clock.tick) as f64 * settings.dt_s(),
         pb.replay.total_ticks() as f64 * settings.dt_s(),
         pb.matched,
         pb.divergence
@@ -392,11 +397,7 @@ fn timeline_panel(
     let ctx = contexts.ctx_mut()?;
     let dt = settings.dt_s();
     let total = pb.replay.total_ticks();
-    let here = if pb.awaiting.is_some() || pb.seek_to.is_some() {
-        pb.pending_position
-    } else {
-        pb.position(pb.segment, clock.tick)
-    };
+    let here = pb.shown_position(clock.tick);
     let mut goto: Option<u64> = None;
     egui::Window::new("Replay")
         .anchor(egui::Align2::CENTER_BOTTOM, [280.0, -10.0])
@@ -480,7 +481,7 @@ fn timeline_panel(
                             }
                         }
                     });
-                if pb.seek_to.is_some() || pb.awaiting.is_some() {
+                if pb.seeking() {
                     ui.label("seeking...");
                 }
             });

@@ -62,9 +62,7 @@ fn request_capture(
 fn now_s(settings: &SimSettings, clock: &SimClock, playback: Option<&Playback>) -> Option<f64> {
     match playback {
         None => Some(settings.time_at(clock.tick)),
-        Some(pb) if pb.awaiting.is_none() && pb.seek_to.is_none() => {
-            Some(pb.position(pb.segment, clock.tick) as f64 * settings.dt_s())
-        }
+        Some(pb) if !pb.seeking() => Some(pb.shown_position(clock.tick) as f64 * settings.dt_s()),
         Some(_) => None,
     }
 }

@@ -17,6 +17,8 @@ use crate::sim::{SimClock, SimSettings};
 
 /// Wall time of physics a frame may spend.
 pub const PHYSICS_BUDGET: Duration = Duration::from_millis(60);
+/// Frames kept for the exit report.
+const REPORTED_FRAMES: usize = 10_000;
 /// The clock never advances less than this per frame, so the simulation cannot stop.
 const MIN_ADVANCE: Duration = Duration::from_millis(50);
 /// Nor more than this: beyond it a frame was a hiccup (a pipeline compile), not a rate.
@@ -27,14 +29,14 @@ const MAX_ADVANCE: Duration = Duration::from_secs(2);
 pub struct PhysicsTiming {
     tick_started: Option<Instant>,
     this_frame: Duration,
-    ticks_this_frame: u64,
     /// Smoothed wall time of one tick (s).
     pub tick_cost_s: f64,
     /// Physics wall time of the last frame (s).
     pub last_frame_physics_s: f64,
     /// Whether the last frame's clock advance was cut to the budget.
     pub budget_limited: bool,
-    frames: Vec<FrameRecord>,
+    /// The last [`REPORTED_FRAMES`] frames (a long session must not grow without bound).
+    frames: std::collections::VecDeque<FrameRecord>,
     sim_start: Option<(Instant, u64)>,
 }
 
@@ -59,7 +61,6 @@ fn tick_end(mut timing: ResMut<PhysicsTiming>) {
     if let Some(t0) = timing.tick_started.take() {
         let cost = t0.elapsed();
         timing.this_frame += cost;
-        timing.ticks_this_frame += 1;
         let c = cost.as_secs_f64();
         timing.tick_cost_s = if timing.tick_cost_s == 0.0 {
             c
@@ -93,11 +94,13 @@ fn end_frame(
         physics_s: timing.last_frame_physics_s,
     };
     if clock.tick > 0 {
-        timing.frames.push(record);
+        if timing.frames.len() == REPORTED_FRAMES {
+            timing.frames.pop_front();
+        }
+        timing.frames.push_back(record);
         timing.sim_start.get_or_insert((Instant::now(), clock.tick));
     }
     timing.this_frame = Duration::ZERO;
-    timing.ticks_this_frame = 0;
     let next = max_advance(
         timing.tick_cost_s,
         settings.dt_s(),
@@ -116,8 +119,8 @@ fn report_on_exit(
     if exits.read().next().is_none() || timing.frames.len() < 2 {
         return;
     }
-    // the first frames compile pipelines: leave them out of the rates
-    let frames = &timing.frames[1..];
+    // the first frame compiles pipelines: leave it out of the rates
+    let frames: Vec<FrameRecord> = timing.frames.iter().skip(1).copied().collect();
     let mut frame_ms: Vec<f64> = frames.iter().map(|f| f.frame_s * 1e3).collect();
     frame_ms.sort_by(f64::total_cmp);
     let mean = frame_ms.iter().sum::<f64>() / frame_ms.len() as f64;

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_parallel, trajectory,
+    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
 };
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
@@ -31,24 +31,20 @@ pub fn run() -> anyhow::Result<Vec<Case>> {
                 .flat_map(move |&d| ACTUATIONS.iter().map(move |&a| (k, d, a)))
         })
         .collect();
-    let scenes = plan
-        .iter()
-        .map(|&(k, d, a)| {
-            let mut s = base_scene(
-                format!("actuation-{}-{d}deg-{}", k.code(), actuator_label(k, a)),
-                k,
-                DURATION_S,
-            );
-            if d != 0.0 {
-                s.maneuver.steer_deg = engaged(d);
-            }
-            actuate(&mut s, a, FULL_FORCE_N);
-            s
-        })
-        .collect();
-    Ok(plan
+    let runs = run_plan(plan, |&(k, d, a)| {
+        let mut s = base_scene(
+            format!("actuation-{}-{d}deg-{}", k.code(), actuator_label(k, a)),
+            k,
+            DURATION_S,
+        );
+        if d != 0.0 {
+            s.maneuver.steer_deg = engaged(d);
+        }
+        actuate(&mut s, a, FULL_FORCE_N);
+        s
+    })?;
+    Ok(runs
         .into_iter()
-        .zip(run_parallel(scenes)?)
         .map(|((kind, steer_deg, actuation), result)| Case {
             kind,
             steer_deg,

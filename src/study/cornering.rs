@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_parallel, trajectory,
+    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
 };
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
@@ -30,18 +30,14 @@ pub fn run() -> anyhow::Result<Vec<CorneringCase>> {
         .iter()
         .map(|&k| (k, k.has_actuators().then_some(1)))
         .collect();
-    let scenes = plan
-        .iter()
-        .map(|&(kind, act)| {
-            let mut s = base_scene(format!("cornering-{}", kind.code()), kind, DURATION_S);
-            s.maneuver.steer_deg = engaged(STEER_DEG);
-            actuate(&mut s, act, FULL_FORCE_N);
-            s
-        })
-        .collect();
-    Ok(plan
+    let runs = run_plan(plan, |&(kind, act)| {
+        let mut s = base_scene(format!("cornering-{}", kind.code()), kind, DURATION_S);
+        s.maneuver.steer_deg = engaged(STEER_DEG);
+        actuate(&mut s, act, FULL_FORCE_N);
+        s
+    })?;
+    Ok(runs
         .into_iter()
-        .zip(run_parallel(scenes)?)
         .map(|((kind, act), result)| CorneringCase {
             kind,
             actuation: actuator_label(kind, act),

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::vehicle_runs::{base_scene, engaged, fmt_opt, run_parallel};
+use super::vehicle_runs::{base_scene, engaged, fmt_opt, run_plan};
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, Series, save_panels};
 use crate::sim::runner::RunResult;
@@ -15,16 +15,12 @@ pub const DURATION_S: f64 = 10.0;
 const REAR: [(usize, &str); 2] = [(2, "rear left"), (3, "rear right")];
 
 pub fn run() -> anyhow::Result<Vec<(DrivelineKind, RunResult)>> {
-    let kinds = [DrivelineKind::SolidAxle, DrivelineKind::OpenDiff];
-    let scenes = kinds
-        .iter()
-        .map(|&k| {
-            let mut s = base_scene(format!("sa-od-{}", k.code()), k, DURATION_S);
-            s.maneuver.steer_deg = engaged(STEER_DEG);
-            s
-        })
-        .collect();
-    Ok(kinds.into_iter().zip(run_parallel(scenes)?).collect())
+    let kinds = vec![DrivelineKind::SolidAxle, DrivelineKind::OpenDiff];
+    run_plan(kinds, |&k| {
+        let mut s = base_scene(format!("sa-od-{}", k.code()), k, DURATION_S);
+        s.maneuver.steer_deg = engaged(STEER_DEG);
+        s
+    })
 }
 
 /// World position of a rear tire's contact patch from the body pose (flat pad).

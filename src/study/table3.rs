@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::vehicle_runs::{FULL_FORCE_N, actuate, base_scene, run_parallel, trajectory};
+use super::vehicle_runs::{FULL_FORCE_N, actuate, base_scene, run_plan, trajectory};
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
 use crate::scene::schema::Scene;
@@ -89,10 +89,8 @@ pub fn run() -> anyhow::Result<Vec<Row>> {
                 .flat_map(move |&b| VARIATIONS_PCT.iter().map(move |&v| (p, v, b)))
         })
         .collect();
-    let results = run_parallel(plan.iter().map(|&(p, v, b)| scene(p, v, b)).collect())?;
-    Ok(plan
+    Ok(run_plan(plan, |&(p, v, b)| scene(p, v, b))?
         .into_iter()
-        .zip(results)
         .map(|((parameter, variation_pct, brake), result)| Row {
             parameter,
             variation_pct,

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_parallel, trajectory,
+    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
 };
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
@@ -62,11 +62,8 @@ fn plan() -> Vec<(f64, f64, Option<usize>)> {
 }
 
 pub fn run() -> anyhow::Result<Vec<Case>> {
-    let plan = plan();
-    let results = run_parallel(plan.iter().map(|&(v, d, a)| scene(v, d, a)).collect())?;
-    Ok(plan
+    Ok(run_plan(plan(), |&(v, d, a)| scene(v, d, a))?
         .into_iter()
-        .zip(results)
         .map(|((speed_kmh, steer_deg, actuation), result)| Case {
             speed_kmh,
             steer_deg,

@@ -60,11 +60,17 @@ pub fn actuator_label(kind: DrivelineKind, index: Option<usize>) -> String {
     }
 }
 
-/// Runs scenes on all cores, keeping their order.
-pub fn run_parallel(scenes: Vec<Scene>) -> anyhow::Result<Vec<RunResult>> {
-    scenes
-        .into_par_iter()
-        .map(|s| run_scene(&s, Path::new("."), |_| {}))
+/// Runs the scene of every case of a study's plan on all cores; each case comes back with its run,
+/// in plan order.
+pub fn run_plan<P: Send>(
+    plan: Vec<P>,
+    scene_of: impl Fn(&P) -> Scene + Sync,
+) -> anyhow::Result<Vec<(P, RunResult)>> {
+    plan.into_par_iter()
+        .map(|p| {
+            let r = run_scene(&scene_of(&p), Path::new("."), |_| {})?;
+            Ok((p, r))
+        })
         .collect()
 }
 
