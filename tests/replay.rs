@@ -189,7 +189,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
     app.insert_resource(Recording::new(20));
     let drive = |app: &mut App, speed: f64, steer: f64, a1: f64, updates: usize| {
-        app.insert_resource(CommandSource::External);
+        app.insert_resource(CommandSource::Driver);
         app.insert_resource(DriveCommand {
             target_speed_kmh: speed,
             steer_deg: steer,
@@ -273,7 +273,7 @@ fn a_ten_minute_drive_is_a_few_megabytes() {
     s.duration_s = 900.0;
     let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
     app.insert_resource(Recording::new(20))
-        .insert_resource(CommandSource::External);
+        .insert_resource(CommandSource::Driver);
     // a new command every 100 ms update: steering weaving, an actuator switching every 5 s
     for k in 0..6000 {
         let t = k as f64 * 0.1;

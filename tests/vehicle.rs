@@ -244,7 +244,7 @@ fn an_external_throttle_command_drives_the_powertrain_directly() {
 
     let s = scene(DrivelineKind::OpenDiff);
     let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
-    app.insert_resource(CommandSource::External);
+    app.insert_resource(CommandSource::Driver);
     app.insert_resource(DriveCommand {
         throttle: Some(0.5),
         ..DriveCommand::default()

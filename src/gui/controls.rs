@@ -56,11 +56,11 @@ fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunC
     }
     match build_car(&editor.scene, &editor.scene_dir) {
         Ok(car) => {
-            restarts.write(Restart {
-                settings: SimSettings::new(editor.scene.with_files_from(&editor.scene_dir)),
+            restarts.write(Restart::new(
+                editor.scene.with_files_from(&editor.scene_dir),
                 car,
                 cause,
-            });
+            ));
             editor.message = format!("restarted: {}", editor.scene.name);
         }
         Err(e) => editor.message = format!("{e:#}"),
@@ -180,7 +180,7 @@ fn control_panel(
                 });
             }
             if take_over && *source == CommandSource::Timeline {
-                *source = CommandSource::External;
+                *source = CommandSource::Driver;
             }
             ui.separator();
             ui.horizontal(|ui| {

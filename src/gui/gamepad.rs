@@ -72,7 +72,7 @@ fn gamepad_driving(
         if pad.just_pressed(GamepadButton::Select) {
             restarts.write(reset(&settings, &template));
         }
-        if *source != CommandSource::External {
+        if *source != CommandSource::Driver {
             continue;
         }
         // stick left (negative x) steers left (positive steer)
@@ -193,7 +193,7 @@ mod tests {
         button(&mut app, pad, GamepadButton::South, 1.0);
         app.update();
         let world = app.world();
-        assert_eq!(*world.resource::<CommandSource>(), CommandSource::External);
+        assert_eq!(*world.resource::<CommandSource>(), CommandSource::Driver);
         let c = *world.resource::<DriveCommand>();
         assert!((c.steer_deg - 15.0).abs() < 1e-6, "half left stick: {c:?}");
         assert!((c.throttle.unwrap() - 0.75).abs() < 1e-6, "{c:?}");

@@ -1,5 +1,5 @@
 //! Keyboard driving. The first driving key hands the command over from the scene's timeline to
-//! the keyboard (`CommandSource::External`), starting from the command in force; the simulation
+//! the keyboard (`CommandSource::Driver`), starting from the command in force; the simulation
 //! reads it from the same `DriveCommand` resource either way.
 
 use bevy::prelude::*;
@@ -85,7 +85,7 @@ fn driving_keys(
     if keys.any_just_pressed(driving) {
         take_over(&mut source, &command, &mut manual);
     }
-    if *source != CommandSource::External {
+    if *source != CommandSource::Driver {
         return;
     }
     if keys.just_pressed(KeyCode::KeyH) {
@@ -136,7 +136,7 @@ fn driving_keys(
 /// command in force (so a running maneuver's actuator states carry over).
 pub fn take_over(source: &mut CommandSource, command: &DriveCommand, manual: &mut Manual) {
     if *source == CommandSource::Timeline {
-        *source = CommandSource::External;
+        *source = CommandSource::Driver;
         manual.actuator_on = command.actuator_n.map(|f| f > 0.0);
     }
 }
@@ -173,11 +173,7 @@ impl ViewAction {
 
 /// The scene in force, from its start, with a fresh car (R, or the gamepad's Select).
 pub fn reset(settings: &SimSettings, template: &CarTemplate) -> Restart {
-    Restart {
-        settings: settings.clone(),
-        car: template.0.clone(),
-        cause: RunCause::Reset,
-    }
+    Restart::new(settings.scene.clone(), template.0.clone(), RunCause::Reset)
 }
 
 fn view_keys(

@@ -15,6 +15,7 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use crate::replay::Replay;
 use crate::replay::record::{ReplayFeed, sample_values};
+use crate::replay::verify::first_bit_difference;
 use crate::sim::runner::build_car;
 use crate::sim::{
     Restart, RunGeneration, SimClock, SimSet, SimSettings, SimStatus, StopAtTick, Telemetry,
@@ -180,7 +181,7 @@ pub fn plugin(app: &mut App) {
     };
     app.insert_resource(feed)
         .insert_resource(stop)
-        .insert_resource(crate::sim::command::CommandSource::External)
+        .insert_resource(crate::sim::command::CommandSource::Replay)
         .add_systems(
             FixedUpdate,
             compare_sample.in_set(SimSet::Telemetry).after(record_tick),
@@ -207,11 +208,7 @@ fn start_segment(
             return;
         }
     };
-    restarts.write(Restart {
-        settings: SimSettings::new(seg.header.scene.clone()),
-        car,
-        cause: seg.header.cause,
-    });
+    restarts.write(Restart::new(seg.header.scene.clone(), car, seg.header.cause));
     let (feed, stop) = pb.feed(k);
     commands.insert_resource(feed);
     commands.insert_resource(stop);
@@ -363,11 +360,7 @@ fn compare_sample(
     };
     let recorded = seg.samples[i].values;
     let now = sample_values(latest);
-    match recorded
-        .iter()
-        .zip(&now)
-        .position(|(a, b)| a.to_bits() != b.to_bits())
-    {
+    match first_bit_difference(&recorded, &now) {
         None => pb.matched += 1,
         Some(q) if pb.divergence.is_none() => {
             pb.divergence = Some(format!(

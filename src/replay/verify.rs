@@ -48,7 +48,7 @@ pub fn resimulate_segment(
         Path::new("."),
         |_| {},
         |app| {
-            app.insert_resource(CommandSource::External)
+            app.insert_resource(CommandSource::Replay)
                 .insert_resource(ReplayFeed {
                     commands: segment.commands.clone(),
                 })
@@ -71,6 +71,15 @@ pub fn resimulate(replay: &Replay) -> anyhow::Result<Vec<(RunResult, Vec<SampleR
         .iter()
         .map(|s| resimulate_segment(s, replay.sample_every_ticks))
         .collect()
+}
+
+/// The index of the first value whose bits differ (so -0.0 differs from 0.0, and a NaN from any
+/// other NaN bit pattern): the one comparison behind "bit for bit".
+pub fn first_bit_difference(recorded: &[f64], now: &[f64]) -> Option<usize> {
+    recorded
+        .iter()
+        .zip(now)
+        .position(|(a, b)| a.to_bits() != b.to_bits())
 }
 
 /// The first place the re-simulation differs from the recording, in words; `None` if bit-identical.
@@ -118,14 +127,13 @@ fn segment_divergence(segment: &Segment, resimulated: &[SampleRecord]) -> Option
                 rec.tick, new.tick
             ));
         }
-        for (i, (a, b)) in rec.values.iter().zip(&new.values).enumerate() {
-            if a.to_bits() != b.to_bits() {
-                return Some(format!(
-                    "t = {t:.3} s: {} recorded {a:e}, re-simulated {b:e} (difference {:e})",
-                    SAMPLE_NAMES[i],
-                    b - a
-                ));
-            }
+        if let Some(i) = first_bit_difference(&rec.values, &new.values) {
+            let (a, b) = (rec.values[i], new.values[i]);
+            return Some(format!(
+                "t = {t:.3} s: {} recorded {a:e}, re-simulated {b:e} (difference {:e})",
+                SAMPLE_NAMES[i],
+                b - a
+            ));
         }
     }
     if resimulated.len() > segment.samples.len() {

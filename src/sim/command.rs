@@ -26,8 +26,11 @@ pub enum CommandSource {
     /// The scene's maneuver timeline.
     #[default]
     Timeline,
-    /// Something outside the simulation plugin (keyboard, UI, replay) writes `DriveCommand`.
-    External,
+    /// A driver outside the simulation plugin (the window's keyboard, gamepad and UI, or a test's
+    /// own code) writes `DriveCommand`.
+    Driver,
+    /// A replay's recorded commands are fed back, and nothing else may write the command.
+    Replay,
 }
 
 impl DriveCommand {

@@ -131,6 +131,17 @@ pub struct Restart {
     pub cause: RunCause,
 }
 
+impl Restart {
+    /// A restart with `car` on `scene`, its settings derived from the scene.
+    pub fn new(scene: Scene, car: Car, cause: RunCause) -> Self {
+        Self {
+            settings: SimSettings::new(scene),
+            car,
+            cause,
+        }
+    }
+}
+
 /// What started a run: a replay keeps it per segment, and playback lists them as events.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -288,11 +299,11 @@ impl Plugin for SimPlugin {
                     .run_if(running),
             )
             .add_message::<Restart>()
-            .insert_resource(PendingRestart(Some(Restart {
-                settings: self.settings.clone(),
-                car: self.car.clone(),
-                cause: RunCause::Start,
-            })))
+            .insert_resource(PendingRestart(Some(Restart::new(
+                self.settings.scene.clone(),
+                self.car.clone(),
+                RunCause::Start,
+            ))))
             .init_resource::<StopAtTick>()
             .init_resource::<RunGeneration>()
             .init_resource::<PadQueryable>()
