@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tvdsim::scene::schema::{Scene, Schedule};
-use tvdsim::sim::runner::{build_car, headless_app};
+use tvdsim::scene::{Scene, Schedule};
+use tvdsim::sim::{build_car, headless_app};
 
 fn bench_vehicle(c: &mut Criterion) {
     let mut scene = Scene {
@@ -16,7 +16,7 @@ fn bench_vehicle(c: &mut Criterion) {
     scene.maneuver.steer_deg = Schedule::constant(3.0);
     scene.maneuver.actuator1_n = Schedule::constant(3600.0);
     let car = build_car(&scene, Path::new(".")).unwrap();
-    let mut app = headless_app(&scene, car);
+    let mut app = headless_app(&scene, car, |_| {});
     // through the launch, so the bench measures cruising at 60 km/h on a circle with a slipping brake
     for _ in 0..80 {
         app.update();

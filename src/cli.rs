@@ -67,8 +67,8 @@ pub fn configs(i_sl: f64, i_ss: f64, json: bool) -> Result<(), Exit> {
 /// `tvdsim paper`.
 pub fn paper(studies: &[String], list: bool, json: bool, out_dir: &Path) -> Result<(), Exit> {
     if list {
-        for (name, what) in study::STUDIES {
-            println!("{name:<10} {what}");
+        for st in study::STUDIES {
+            println!("{:<10} {}", st.name, st.about);
         }
         return Ok(());
     }
@@ -76,16 +76,12 @@ pub fn paper(studies: &[String], list: bool, json: bool, out_dir: &Path) -> Resu
         if !study::is_known(s) {
             return Err(Exit::Usage(format!(
                 "--study {s}: unknown study (allowed: {})",
-                study::STUDIES
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                study::names()
             )));
         }
     }
     let names: Vec<&str> = if studies.is_empty() {
-        study::STUDIES.iter().map(|(n, _)| *n).collect()
+        study::STUDIES.iter().map(|st| st.name).collect()
     } else {
         studies.iter().map(String::as_str).collect()
     };
@@ -123,7 +119,7 @@ fn run_all(
     paths: &[std::path::PathBuf],
     scenes: Vec<crate::scene::Scene>,
     quiet: bool,
-) -> Vec<anyhow::Result<crate::sim::runner::RunResult>> {
+) -> Vec<anyhow::Result<crate::analysis::RunResult>> {
     use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
     use rayon::prelude::*;
     let multi = MultiProgress::with_draw_target(if quiet {
@@ -146,7 +142,7 @@ fn run_all(
             };
             bar.set_style(style.clone());
             bar.set_prefix(scene.name.clone());
-            let r = crate::sim::runner::run_scene(&scene, &scene_dir(path), |f| {
+            let r = crate::analysis::run_scene(&scene, &scene_dir(path), |f| {
                 bar.set_position((f * 1000.0) as u64)
             });
             bar.finish_and_clear();
@@ -196,7 +192,7 @@ pub fn run(
 /// and says so); the CSV goes through a temporary file so an interrupted run never leaves a
 /// truncated series under the real name.
 fn write_run_outputs(
-    r: &crate::sim::runner::RunResult,
+    r: &crate::analysis::RunResult,
     dir: &Path,
 ) -> Result<Vec<std::path::PathBuf>, Exit> {
     let io = |e: std::io::Error| Exit::Failure(format!("{}: {e}", dir.display()));
@@ -227,7 +223,7 @@ fn opt(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.2} {unit}"))
 }
 
-pub fn format_summary(s: &crate::sim::summary::RunSummary) -> String {
+pub fn format_summary(s: &crate::analysis::RunSummary) -> String {
     let ys: Vec<String> = s
         .y_at
         .iter()
@@ -255,8 +251,7 @@ pub fn format_summary(s: &crate::sim::summary::RunSummary) -> String {
 
 /// `tvdsim check`: runs scenes and their expectations; `Ok` only if every one holds.
 pub fn check(paths: &[std::path::PathBuf], junit: Option<&Path>, quiet: bool) -> Result<(), Exit> {
-    use crate::scene::expect;
-    use crate::scene::junit::{SuiteCase, junit_xml};
+    use crate::check::{self as expect, SuiteCase, junit_xml};
     let scenes = load_scenes(paths)?;
     let results = run_all(paths, scenes, quiet);
     let mut cases = Vec::new();
@@ -338,7 +333,7 @@ pub fn drive(
         ),
     };
     let scene = scene.with_files_from(&dir);
-    let car = crate::sim::runner::build_car(&scene, &dir)?;
+    let car = crate::sim::build_car(&scene, &dir)?;
     window_result(crate::gui::run_window(
         scene,
         car,
@@ -391,7 +386,7 @@ pub fn replay_window(
         )));
     }
     let first = &replay.segments[0].header.scene;
-    let car = crate::sim::runner::build_car(first, Path::new("."))?;
+    let car = crate::sim::build_car(first, Path::new("."))?;
     let scene = first.clone();
     window_result(crate::gui::run_window(
         scene,
@@ -431,7 +426,7 @@ pub fn record(
         )));
     }
     let scene = load_scenes(std::slice::from_ref(path))?.remove(0);
-    let (result, replay) = crate::replay::verify::record_scene(&scene, &scene_dir(path))?;
+    let (result, replay) = crate::replay::record_scene(&scene, &scene_dir(path))?;
     write_run_outputs(&result, out_dir)?;
     replay
         .write_new(file)
@@ -459,11 +454,11 @@ fn read_replay(file: &Path) -> Result<crate::replay::Replay, Exit> {
 /// `tvdsim replay verify FILE`.
 pub fn replay_verify(file: &Path) -> Result<(), Exit> {
     let replay = read_replay(file)?;
-    let samples: Vec<_> = crate::replay::verify::resimulate(&replay)?
+    let samples: Vec<_> = crate::replay::resimulate(&replay)?
         .into_iter()
         .map(|(_, s)| s)
         .collect();
-    match crate::replay::verify::first_divergence(&replay, &samples) {
+    match crate::replay::first_divergence(&replay, &samples) {
         None => {
             println!(
                 "{}: re-simulates bit for bit ({} segment(s), {} samples compared, recorded by tvdsim {})",
@@ -480,7 +475,7 @@ pub fn replay_verify(file: &Path) -> Result<(), Exit> {
 
 /// A run's time series as CSV at `path`, written beside it first and renamed into place, so a
 /// failed write never leaves a partial file under the real name.
-fn write_run_csv(r: &crate::sim::runner::RunResult, path: &Path) -> Result<(), Exit> {
+fn write_run_csv(r: &crate::analysis::RunResult, path: &Path) -> Result<(), Exit> {
     let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("{}: {e}", path.display()));
     let name = path.file_name().unwrap_or_default().to_string_lossy();
     let tmp = path.with_file_name(format!(".{name}.tmp"));
@@ -511,7 +506,7 @@ pub fn segment_csv_path(out: &Path, k: usize) -> PathBuf {
 /// `tvdsim replay export FILE --csv OUT`: the same columns as `tvdsim run`, one file per segment.
 pub fn replay_export(file: &Path, csv_path: &Path) -> Result<(), Exit> {
     let replay = read_replay(file)?;
-    let runs = crate::replay::verify::resimulate(&replay)?;
+    let runs = crate::replay::resimulate(&replay)?;
     for (k, (result, _)) in runs.iter().enumerate() {
         let path = segment_csv_path(csv_path, k);
         write_run_csv(result, &path)?;

@@ -5,8 +5,8 @@ use std::process::Command;
 
 use proptest::prelude::*;
 use tvdsim::replay::Replay;
-use tvdsim::replay::verify::{first_divergence, record_scene, resimulate};
-use tvdsim::scene::schema::{Scene, Schedule};
+use tvdsim::replay::{first_divergence, record_scene, resimulate};
+use tvdsim::scene::{Scene, Schedule};
 
 fn small_scene() -> Scene {
     let mut s = Scene {
@@ -179,15 +179,16 @@ fn a_corrupted_file_gives_exit_code_2_and_says_where() {
 /// panel, all logged by one recorder in one app.
 fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     use tvdsim::driveline::DrivelineKind;
-    use tvdsim::replay::record::Recording;
-    use tvdsim::sim::command::{CommandSource, DriveCommand};
-    use tvdsim::sim::runner::{build_car, headless_app};
-    use tvdsim::sim::{Restart, RunCause, SimClock, SimSettings};
+    use tvdsim::replay::{Recording, ReplayPlugin};
+    use tvdsim::sim::{CommandSource, Restart, RunCause, SimClock, build_car, headless_app};
+    use tvdsim::vehicle::DriveCommand;
 
     let mut first = small_scene();
     first.duration_s = 60.0;
-    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
-    app.insert_resource(Recording::new(20));
+    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap(), |app| {
+        app.add_plugins(ReplayPlugin)
+            .insert_resource(Recording::new(20));
+    });
     let drive = |app: &mut App, speed: f64, steer: f64, a1: f64, updates: usize| {
         app.insert_resource(CommandSource::Driver);
         app.insert_resource(DriveCommand {
@@ -202,20 +203,20 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     };
     drive(&mut app, 40.0, 0.0, 0.0, 12);
     drive(&mut app, 40.0, 3.0, 7200.0, 7);
-    app.world_mut().write_message(Restart {
-        settings: SimSettings::new(first.clone()),
-        car: build_car(&first, Path::new(".")).unwrap(),
-        cause: RunCause::Reset,
-    });
+    app.world_mut().write_message(Restart::new(
+        first.clone(),
+        build_car(&first, Path::new(".")).unwrap(),
+        RunCause::Reset,
+    ));
     app.update();
     drive(&mut app, 30.0, -2.0, 0.0, 9);
     let mut second = first.clone();
     second.driveline.kind = DrivelineKind::SpcTvd;
-    app.world_mut().write_message(Restart {
-        settings: SimSettings::new(second.clone()),
-        car: build_car(&second, Path::new(".")).unwrap(),
-        cause: RunCause::Settings,
-    });
+    app.world_mut().write_message(Restart::new(
+        second.clone(),
+        build_car(&second, Path::new(".")).unwrap(),
+        RunCause::Settings,
+    ));
     app.update();
     drive(&mut app, 50.0, 4.0, 7200.0, 8);
     let tick = app.world().resource::<SimClock>().tick;
@@ -264,16 +265,17 @@ fn a_version_1_file_still_reads_as_one_segment() {
 
 #[test]
 fn a_ten_minute_drive_is_a_few_megabytes() {
-    use tvdsim::replay::record::Recording;
-    use tvdsim::sim::SimClock;
-    use tvdsim::sim::command::{CommandSource, DriveCommand};
-    use tvdsim::sim::runner::{build_car, headless_app};
+    use tvdsim::replay::{Recording, ReplayPlugin};
+    use tvdsim::sim::{CommandSource, SimClock, build_car, headless_app};
+    use tvdsim::vehicle::DriveCommand;
 
     let mut s = small_scene();
     s.duration_s = 900.0;
-    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
-    app.insert_resource(Recording::new(20))
-        .insert_resource(CommandSource::Driver);
+    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap(), |app| {
+        app.add_plugins(ReplayPlugin)
+            .insert_resource(Recording::new(20))
+            .insert_resource(CommandSource::Driver);
+    });
     // a new command every 100 ms update: steering weaving, an actuator switching every 5 s
     for k in 0..6000 {
         let t = k as f64 * 0.1;

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
+use tvdsim::analysis::{RunResult, run_scene};
 use tvdsim::driveline::DrivelineKind;
-use tvdsim::scene::schema::{Scene, Schedule};
-use tvdsim::sim::runner::{RunResult, run_scene};
+use tvdsim::scene::{Scene, Schedule};
 
 fn run(scene: Scene) -> RunResult {
     run_scene(&scene, Path::new("."), |_| {}).expect("scene runs")
@@ -197,23 +197,21 @@ fn a_scene_can_load_its_tire_from_a_tir_file() {
 
 #[test]
 fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
-    use tvdsim::sim::runner::{build_car, headless_app};
-    use tvdsim::sim::{Restart, RunCause, SimClock, SimSettings, SimStatus, Telemetry};
-    use tvdsim::vehicle::car::Car;
+    use tvdsim::sim::{
+        Restart, RunCause, SimClock, SimSettings, SimStatus, Telemetry, build_car, headless_app,
+    };
+    use tvdsim::vehicle::Car;
 
     let first = scene(DrivelineKind::OpenDiff);
-    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
+    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap(), |_| {});
     for _ in 0..30 {
         app.update();
     }
     let mut second = actuated(DrivelineKind::RavTvd, 1);
     second.duration_s = 2.0;
     let car = build_car(&second, Path::new(".")).unwrap();
-    app.world_mut().write_message(Restart {
-        settings: SimSettings::new(second.clone()),
-        car,
-        cause: RunCause::Settings,
-    });
+    app.world_mut()
+        .write_message(Restart::new(second.clone(), car, RunCause::Settings));
     app.update(); // the old car goes
     app.update(); // the new one starts
     while !app.world().resource::<SimStatus>().finished {
@@ -238,12 +236,11 @@ fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
 
 #[test]
 fn an_external_throttle_command_drives_the_powertrain_directly() {
-    use tvdsim::sim::command::{CommandSource, DriveCommand};
-    use tvdsim::sim::runner::{build_car, headless_app};
-    use tvdsim::vehicle::car::Car;
+    use tvdsim::sim::{CommandSource, build_car, headless_app};
+    use tvdsim::vehicle::{Car, DriveCommand};
 
     let s = scene(DrivelineKind::OpenDiff);
-    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
+    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap(), |_| {});
     app.insert_resource(CommandSource::Driver);
     app.insert_resource(DriveCommand {
         throttle: Some(0.5),

@@ -94,39 +94,6 @@ fn rav_config2_network_is_the_papers_equation_7() {
 }
 
 #[test]
-fn fig5_brakes_turn_w1_opposite_ways_and_accelerations_are_constant() {
-    let [b1, b2] = crate::study::fig5::run();
-    // B1 (small sun) speeds W1 up relative to W2, B2 (carrier) the mirror image (digest sec. 4).
-    let end1 = b1.speeds_radps.last().unwrap();
-    let end2 = b2.speeds_radps.last().unwrap();
-    assert!(
-        end1[1] - end1[2] > 0.1,
-        "B1: w1 - w2 = {}",
-        end1[1] - end1[2]
-    );
-    assert!(
-        end2[1] - end2[2] < -0.1,
-        "B2: w1 - w2 = {}",
-        end2[1] - end2[2]
-    );
-    // Before the brake acts, the Table 2 torques balance (20 = 10 + 10): nothing moves.
-    let before = b1.speeds_radps[900];
-    assert!(before.iter().all(|v| v.abs() < 1e-12), "{before:?}");
-    // While it acts, the speeds change at exactly the KKT accelerations.
-    let (k0, k1) = (1200, 1800);
-    for i in 0..5 {
-        let rate = (b1.speeds_radps[k1][i] - b1.speeds_radps[k0][i]) / 0.6;
-        assert!((rate - b1.accel_radps2[i]).abs() < 1e-9 * (1.0 + rate.abs()));
-    }
-    // The differential holds: 2 a_in = a_w1 + a_w2.
-    for c in [&b1, &b2] {
-        let a = c.accel_radps2;
-        assert!((2.0 * a[0] - a[1] - a[2]).abs() < 1e-9);
-        assert!(c.max_power_residual_w < 1e-9, "{}", c.max_power_residual_w);
-    }
-}
-
-#[test]
 fn constraint_drift_stays_at_rounding_level_over_a_million_steps() {
     let mut d = Driveline::build(DrivelineKind::RavTvd, &DrivelineParams::default()).unwrap();
     d.set_rolling_speed(50.0);

@@ -11,10 +11,11 @@ use super::input::Manual;
 use crate::driveline::DrivelineKind;
 use crate::driveline::configs::{RavConfig, analyse};
 use crate::driveline::gearsets::RavRatios;
-use crate::scene::schema::Scene;
-use crate::sim::command::{CommandSource, DriveCommand};
-use crate::sim::runner::build_car;
+use crate::scene::Scene;
+use crate::sim::CommandSource;
+use crate::sim::build_car;
 use crate::sim::{Restart, RunCause, SimSettings};
+use crate::vehicle::DriveCommand;
 
 /// What the panel edits before it is applied with a restart.
 #[derive(Resource, Debug, Clone)]

@@ -12,8 +12,9 @@ use bevy::prelude::*;
 use super::camera::CameraMode;
 use super::input::{MAX_STEER_DEG, Manual, ViewAction, reset, set_actuators, take_over};
 use super::vehicle_visual::ShowForces;
-use crate::sim::command::{CommandSource, DriveCommand};
+use crate::sim::CommandSource;
 use crate::sim::{CarTemplate, Restart, SimSettings};
+use crate::vehicle::DriveCommand;
 
 /// Stick and trigger travel ignored around rest.
 const DEADZONE: f32 = 0.08;
@@ -134,9 +135,9 @@ mod tests {
         RawGamepadButtonChangedEvent, RawGamepadEvent,
     };
 
-    use crate::scene::schema::Scene;
+    use crate::scene::Scene;
     use crate::sim::RunCause;
-    use crate::sim::runner::build_car;
+    use crate::sim::build_car;
 
     /// An app with bevy's input plugin, this mapping and one connected pad.
     fn app_with_a_pad() -> (App, Entity) {

@@ -6,8 +6,9 @@ use bevy::prelude::*;
 
 use super::camera::CameraMode;
 use super::vehicle_visual::ShowForces;
-use crate::sim::command::{CommandSource, DriveCommand};
+use crate::sim::CommandSource;
 use crate::sim::{CarTemplate, Restart, RunCause, SimSettings};
+use crate::vehicle::DriveCommand;
 
 /// Keyboard driving state beyond the command itself.
 #[derive(Resource, Debug, Clone, Copy)]

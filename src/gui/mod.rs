@@ -21,9 +21,10 @@ use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
 
-use crate::scene::schema::Scene;
+use crate::replay::ReplayPlugin;
+use crate::scene::Scene;
 use crate::sim::{SimPlugin, SimSettings};
-use crate::vehicle::car::Car;
+use crate::vehicle::Car;
 
 /// How the window session was asked to run.
 #[derive(Resource, Debug, Clone, Default)]
@@ -69,27 +70,6 @@ pub fn display_available() -> bool {
     std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
 }
 
-/// The physics tick is far too little work to share between threads (the hand-offs cost more
-/// than the systems), and software rendering wants the cores: the fixed-step schedules run on
-/// one thread, as in the headless runner.
-fn single_threaded_physics(app: &mut App) {
-    use bevy::app::{FixedFirst, FixedLast, FixedPostUpdate, FixedPreUpdate, FixedUpdate};
-    use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
-    let labels = [
-        FixedFirst.intern(),
-        FixedPreUpdate.intern(),
-        FixedUpdate.intern(),
-        FixedPostUpdate.intern(),
-        FixedLast.intern(),
-    ];
-    let mut schedules = app.world_mut().resource_mut::<Schedules>();
-    for label in labels {
-        if let Some(schedule) = schedules.get_mut(label) {
-            schedule.set_executor(SingleThreadedExecutor::new());
-        }
-    }
-}
-
 /// Opens the simulator window on a scene, or on a replay's first segment for playback; returns
 /// when the window closes.
 pub fn run_window(
@@ -115,11 +95,11 @@ pub fn run_window(
         settings: SimSettings::new(scene),
         car,
     })
+    .add_plugins(ReplayPlugin)
     .insert_resource(options);
     if let Some(p) = playback {
         app.insert_resource(p);
     }
     app.add_plugins(GuiPlugin);
-    single_threaded_physics(&mut app);
     app.run()
 }

@@ -4,7 +4,7 @@
 use bevy::prelude::*;
 
 use crate::sim::Telemetry;
-use crate::vehicle::car::Car;
+use crate::vehicle::Car;
 
 /// Skid-pad circles, centred 60 m to the left of the start line (m).
 pub const SKIDPAD_CENTRE: Vec3 = Vec3::new(0.0, 0.0, -60.0);

@@ -8,11 +8,11 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use super::camera::CameraMode;
 use super::input::KEYS;
 use super::lever::lever_panel;
-use crate::sim::command::{CommandSource, DriveCommand};
-use crate::sim::metrics;
-use crate::sim::telemetry::Sample;
+use crate::analysis as metrics;
+use crate::sim::{CommandSource, Sample};
 use crate::sim::{SimClock, SimSettings, SimStatus, Telemetry};
-use crate::vehicle::car::Car;
+use crate::vehicle::Car;
+use crate::vehicle::DriveCommand;
 
 /// Seconds of history in the strip charts.
 const PLOT_WINDOW_S: f64 = 10.0;

@@ -14,12 +14,10 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use crate::replay::Replay;
-use crate::replay::record::{ReplayFeed, sample_values};
-use crate::replay::verify::first_bit_difference;
-use crate::sim::runner::build_car;
+use crate::replay::{ReplayFeed, SAMPLE_NAMES, first_bit_difference, sample_values};
+use crate::sim::build_car;
 use crate::sim::{
-    Restart, RunGeneration, SimClock, SimSet, SimSettings, SimStatus, StopAtTick, Telemetry,
-    record_tick,
+    Restart, RunGeneration, SimClock, SimSettings, SimStatus, SimSystems, StopAtTick, Telemetry,
 };
 
 /// Wall time a frame may spend running the physics ahead while seeking.
@@ -181,11 +179,8 @@ pub fn plugin(app: &mut App) {
     };
     app.insert_resource(feed)
         .insert_resource(stop)
-        .insert_resource(crate::sim::command::CommandSource::Replay)
-        .add_systems(
-            FixedUpdate,
-            compare_sample.in_set(SimSet::Telemetry).after(record_tick),
-        )
+        .insert_resource(crate::sim::CommandSource::Replay)
+        .add_systems(FixedUpdate, compare_sample.in_set(SimSystems::Sampled))
         .add_systems(Update, (await_restart, next_segment, run_ahead).chain())
         .add_systems(EguiPrimaryContextPass, timeline_panel)
         .add_systems(Last, report_on_exit);
@@ -208,7 +203,11 @@ fn start_segment(
             return;
         }
     };
-    restarts.write(Restart::new(seg.header.scene.clone(), car, seg.header.cause));
+    restarts.write(Restart::new(
+        seg.header.scene.clone(),
+        car,
+        seg.header.cause,
+    ));
     let (feed, stop) = pb.feed(k);
     commands.insert_resource(feed);
     commands.insert_resource(stop);
@@ -367,7 +366,7 @@ fn compare_sample(
                 "segment {}, t = {:.3} s: {} recorded {:e}, now {:e}",
                 pb.segment + 1,
                 settings.time_at(clock.tick),
-                crate::replay::format::SAMPLE_NAMES[q],
+                SAMPLE_NAMES[q],
                 recorded[q],
                 now[q]
             ));
@@ -511,10 +510,10 @@ fn timeline_panel(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::replay::format::{Segment, SegmentHeader};
-    use crate::scene::schema::Scene;
+    use crate::replay::{Segment, SegmentHeader};
+    use crate::scene::Scene;
     use crate::sim::RunCause;
-    use crate::sim::command::DriveCommand;
+    use crate::vehicle::DriveCommand;
 
     fn segment(
         cause: RunCause,

@@ -13,8 +13,7 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use super::DriveOptions;
-use crate::replay::record::{Recording, new_recording_path};
-use crate::replay::verify::sample_every_ticks;
+use crate::replay::{Recording, new_recording_path, sample_every_ticks};
 use crate::sim::{SimClock, SimSettings};
 
 /// Where recordings go unless `--record` names a file.

@@ -4,8 +4,8 @@
 use bevy::prelude::*;
 
 use crate::driveline::SlipState;
-use crate::vehicle::car::{Car, iso_to_bevy};
-use crate::vehicle::spawn::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS};
+use crate::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS};
+use crate::vehicle::{Car, iso_to_bevy};
 
 #[derive(Component)]
 struct WheelVisual(usize);

@@ -18,14 +18,14 @@
 //! byte offset.
 
 use std::fmt;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::schema::Scene;
+use crate::files::{Existing, write_atomic};
+use crate::scene::Scene;
 use crate::sim::RunCause;
-use crate::sim::command::DriveCommand;
+use crate::vehicle::DriveCommand;
 
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
 pub const END: &[u8; 8] = b"TVDSIMEN";
@@ -146,22 +146,16 @@ impl Replay {
 
     /// Writes atomically (a temporary file renamed into place), and never over an existing file.
     pub fn write_new(&self, path: &Path) -> Result<(), ReplayError> {
-        let err = |what: String| ReplayError {
+        let bytes = self.to_bytes();
+        write_atomic(path, Existing::Refuse, |w| w.write_all(&bytes)).map_err(|e| ReplayError {
             path: path.to_path_buf(),
             offset: 0,
-            what,
-        };
-        if path.exists() {
-            return Err(err(
-                "exists already; a recording is never overwritten (choose another name)".into(),
-            ));
-        }
-        let tmp = path.with_extension("tvdr.partial");
-        let mut f = std::fs::File::create(&tmp).map_err(|e| err(e.to_string()))?;
-        f.write_all(&self.to_bytes())
-            .and_then(|()| f.sync_all())
-            .map_err(|e| err(e.to_string()))?;
-        std::fs::rename(&tmp, path).map_err(|e| err(e.to_string()))
+            what: if e.kind() == std::io::ErrorKind::AlreadyExists {
+                "exists already; a recording is never overwritten (choose another name)".into()
+            } else {
+                e.to_string()
+            },
+        })
     }
 
     pub fn read(path: &Path) -> Result<Self, ReplayError> {

@@ -1,12 +1,49 @@
-//! Recording and feeding back drive commands inside the simulation plugin's tick.
+//! Recording and feeding back drive commands inside the simulation plugin's tick: [`ReplayPlugin`]
+//! joins sim's hook sets (it never reaches into sim's own systems).
 
 use bevy::prelude::*;
 
 use super::format::{Replay, SAMPLE_FIELDS, SampleRecord, Segment, SegmentHeader};
-use crate::scene::schema::Scene;
-use crate::sim::command::DriveCommand;
-use crate::sim::telemetry::Sample;
-use crate::sim::{RunCause, SimClock, Telemetry};
+use crate::scene::Scene;
+use crate::sim::{CommandSource, RunCause, RunStarted, Sample, SimClock, SimSystems, Telemetry};
+use crate::vehicle::DriveCommand;
+
+/// Records while a [`Recording`] resource is present, and feeds recorded commands while a
+/// [`ReplayFeed`] is present and the command source is [`CommandSource::Replay`].
+pub struct ReplayPlugin;
+
+impl Plugin for ReplayPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_systems(
+            PreUpdate,
+            open_segment
+                .in_set(SimSystems::RunStarted)
+                .run_if(resource_exists::<Recording>),
+        )
+        .add_systems(
+            FixedUpdate,
+            (
+                feed_command
+                    .in_set(SimSystems::Command)
+                    .run_if(resource_exists::<ReplayFeed>)
+                    .run_if(resource_equals(CommandSource::Replay)),
+                record_command
+                    .in_set(SimSystems::CommandReady)
+                    .run_if(resource_exists::<Recording>),
+                record_sample
+                    .in_set(SimSystems::Sampled)
+                    .run_if(resource_exists::<Recording>),
+            ),
+        );
+    }
+}
+
+/// Each run started opens a segment of the recording.
+fn open_segment(mut started: MessageReader<RunStarted>, mut recording: ResMut<Recording>) {
+    for run in started.read() {
+        recording.begin_segment(run.scene.clone(), run.cause, run.previous_run_ticks);
+    }
+}
 
 /// Present while runs are logged: per run (segment) every change of the command, and samples at
 /// a lower rate. The simulation plugin's restart opens a new segment.
@@ -93,17 +130,13 @@ fn command_at(commands: &[(u64, DriveCommand)], tick: u64) -> Option<DriveComman
     k.checked_sub(1).map(|k| commands[k].1)
 }
 
-pub fn feed_command(
-    feed: Res<ReplayFeed>,
-    clock: Res<SimClock>,
-    mut command: ResMut<DriveCommand>,
-) {
+fn feed_command(feed: Res<ReplayFeed>, clock: Res<SimClock>, mut command: ResMut<DriveCommand>) {
     if let Some(c) = command_at(&feed.commands, clock.tick) {
         *command = c;
     }
 }
 
-pub fn record_command(
+fn record_command(
     mut recording: ResMut<Recording>,
     clock: Res<SimClock>,
     command: Res<DriveCommand>,
@@ -116,7 +149,7 @@ pub fn record_command(
     }
 }
 
-pub fn record_sample(
+fn record_sample(
     mut recording: ResMut<Recording>,
     clock: Res<SimClock>,
     telemetry: Res<Telemetry>,

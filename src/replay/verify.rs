@@ -4,11 +4,10 @@
 use std::path::Path;
 
 use super::format::{Replay, SAMPLE_NAMES, SampleRecord, Segment};
-use super::record::{Recording, ReplayFeed};
-use crate::scene::schema::Scene;
-use crate::sim::command::CommandSource;
-use crate::sim::runner::{RunResult, run_scene_with};
-use crate::sim::{SimClock, SimSettings, StopAtTick};
+use super::record::{Recording, ReplayFeed, ReplayPlugin};
+use crate::analysis::{RunResult, run_scene_with};
+use crate::scene::Scene;
+use crate::sim::{CommandSource, SimClock, SimSettings, StopAtTick};
 
 /// Verification samples every this many seconds of simulated time.
 pub const SAMPLE_EVERY_S: f64 = 0.1;
@@ -27,7 +26,8 @@ pub fn record_scene(scene: &Scene, scene_dir: &Path) -> anyhow::Result<(RunResul
         scene_dir,
         |_| {},
         |app| {
-            app.insert_resource(Recording::new(every));
+            app.add_plugins(ReplayPlugin)
+                .insert_resource(Recording::new(every));
         },
     )?;
     let last_tick = app.world().resource::<SimClock>().tick;
@@ -48,7 +48,8 @@ pub fn resimulate_segment(
         Path::new("."),
         |_| {},
         |app| {
-            app.insert_resource(CommandSource::Replay)
+            app.add_plugins(ReplayPlugin)
+                .insert_resource(CommandSource::Replay)
                 .insert_resource(ReplayFeed {
                     commands: segment.commands.clone(),
                 })

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::driveline::{DrivelineKind, DrivelineParams};
-use crate::vehicle::params::VehicleParams;
+use crate::vehicle::VehicleParams;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -117,6 +117,14 @@ impl Schedule {
         Self {
             initial: v,
             ..Self::default()
+        }
+    }
+
+    /// Multiplies every value of the schedule by `factor` (its times stay).
+    pub fn scale(&mut self, factor: f64) {
+        self.initial *= factor;
+        for p in &mut self.points {
+            p.1 *= factor;
         }
     }
 

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use super::telemetry::Sample;
-use crate::vehicle::geometry::CORNER_NAMES;
+use crate::vehicle::CORNER_NAMES;
 
 pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
     let mut h: Vec<String> = [

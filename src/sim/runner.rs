@@ -1,5 +1,5 @@
 //! The headless runner: one Bevy App with MinimalPlugins (no window, no GPU) per scene, stepped as
-//! fast as the machine allows; scenes run in parallel, one App per worker thread.
+//! fast as the machine allows.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -9,21 +9,13 @@ use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-use super::summary::RunSummary;
-use super::telemetry::Sample;
-use super::{SimPlugin, SimSettings, SimStatus, Telemetry, metrics};
-use crate::scene::schema::Scene;
+use super::plugin::SimPlugin;
+use super::settings::{SimClock, SimSettings};
+use super::stop::SimStatus;
+use super::telemetry::Telemetry;
+use crate::scene::Scene;
 use crate::tire::TireModel;
-use crate::vehicle::car::Car;
-
-/// Everything a finished run produced.
-pub struct RunResult {
-    pub scene: Scene,
-    pub summary: RunSummary,
-    pub history: Vec<Sample>,
-    pub shaft_names: Vec<String>,
-    pub actuator_names: [String; 2],
-}
+use crate::vehicle::Car;
 
 /// Virtual time handed to the app per update: many fixed ticks per update keeps Bevy's per-frame
 /// overhead out of the physics cost, and stays under `Time<Virtual>`'s 250 ms clamp.
@@ -47,8 +39,9 @@ pub fn build_car(scene: &Scene, scene_dir: &Path) -> anyhow::Result<Car> {
     )?)
 }
 
-/// Builds the headless app for a scene (not yet updated).
-pub fn headless_app(scene: &Scene, car: Car) -> App {
+/// Builds the headless app for a scene (not yet updated). `setup` adds to it before it is finished:
+/// the plugins and resources of a recorder, a replay feed or a test.
+pub fn headless_app(scene: &Scene, car: Car, setup: impl FnOnce(&mut App)) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
@@ -59,42 +52,49 @@ pub fn headless_app(scene: &Scene, car: Car) -> App {
         },
     ))
     .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK));
+    setup(&mut app);
+    app.finish();
+    app.cleanup();
     // One car is far too little work to share between threads: the multi-threaded executor's
     // hand-offs cost more than the systems themselves, and parallel scenes use the other cores.
     for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
         schedule.set_executor(SingleThreadedExecutor::new());
     }
-    app.finish();
-    app.cleanup();
     app
 }
 
-/// Runs a scene to its end. `progress` is called with the fraction done after every update.
-pub fn run_scene(
-    scene: &Scene,
-    scene_dir: &Path,
-    progress: impl FnMut(f64),
-) -> anyhow::Result<RunResult> {
-    run_scene_with(scene, scene_dir, progress, |_| {}).map(|(r, _)| r)
+/// A headless run that has reached its end.
+pub struct FinishedRun {
+    /// The app as the run left it (a recorder's resources can be read back from it).
+    pub app: App,
+    /// The run's telemetry, taken out of the app.
+    pub telemetry: Telemetry,
+    /// How the run ended.
+    pub status: SimStatus,
+    /// Wall-clock time of the whole run, start-up included (s).
+    pub wall_time_s: f64,
+    /// (simulated s, wall s) over the stepping only, after the first update (which also builds the
+    /// schedules); `None` when the run fitted in one update.
+    pub stepping_s: Option<(f64, f64)>,
+    /// Names of the driveline's actuators ("B1", "C2", ...; "a1"/"a2" when it has none).
+    pub actuator_names: [String; 2],
 }
 
-/// Like [`run_scene`], with `setup` adding resources to the app first (a recorder, a replay feed),
-/// and the finished app returned so they can be read back.
-pub fn run_scene_with(
+/// Runs a headless app to the end of its run. `progress` is called with the fraction done after
+/// every update.
+pub fn run_to_end(
     scene: &Scene,
-    scene_dir: &Path,
+    car: Car,
     mut progress: impl FnMut(f64),
     setup: impl FnOnce(&mut App),
-) -> anyhow::Result<(RunResult, App)> {
-    let car = build_car(scene, scene_dir)?;
+) -> FinishedRun {
     let actuator_names = std::array::from_fn(|a| {
         car.driveline
             .actuators
             .get(a)
             .map_or_else(|| format!("a{}", a + 1), |x| x.name.clone())
     });
-    let mut app = headless_app(scene, car);
-    setup(&mut app);
+    let mut app = headless_app(scene, car, setup);
     let start = Instant::now();
     let settings = SimSettings::new(scene.clone());
     let total = settings.total_ticks.max(1);
@@ -104,16 +104,16 @@ pub fn run_scene_with(
     loop {
         app.update();
         let world = app.world();
-        let tick = world.resource::<super::SimClock>().tick;
+        let tick = world.resource::<SimClock>().tick;
         if world.resource::<SimStatus>().finished {
             break;
         }
         stepping_from.get_or_insert((Instant::now(), tick));
         progress(tick as f64 / total as f64);
     }
-    let wall = start.elapsed().as_secs_f64();
-    let end_tick = app.world().resource::<super::SimClock>().tick;
-    let stepping = stepping_from.map(|(t0, tick0)| {
+    let wall_time_s = start.elapsed().as_secs_f64();
+    let end_tick = app.world().resource::<SimClock>().tick;
+    let stepping_s = stepping_from.map(|(t0, tick0)| {
         (
             (end_tick - tick0) as f64 * settings.dt_s(),
             t0.elapsed().as_secs_f64(),
@@ -122,20 +122,12 @@ pub fn run_scene_with(
     let world = app.world_mut();
     let telemetry = std::mem::take(&mut *world.resource_mut::<Telemetry>());
     let status = world.resource::<SimStatus>().clone();
-    let summary = metrics::summarize(
-        scene,
-        scene.driveline.kind.code(),
-        &telemetry,
-        &status,
-        wall,
-        stepping,
-    );
-    let result = RunResult {
-        scene: scene.clone(),
-        summary,
-        history: telemetry.history,
-        shaft_names: telemetry.shaft_names,
+    FinishedRun {
+        app,
+        telemetry,
+        status,
+        wall_time_s,
+        stepping_s,
         actuator_names,
-    };
-    Ok((result, app))
+    }
 }

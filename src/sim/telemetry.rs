@@ -3,12 +3,13 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_rapier3d::prelude::Velocity;
+use bevy_rapier3d::prelude::{RapierConfiguration, Velocity};
 use serde::Serialize;
 
-use super::command::DriveCommand;
+use super::settings::{SimClock, SimSettings, StopAtTick};
+use super::stop::{SimStatus, decide_stop};
 use crate::driveline::SlipState;
-use crate::vehicle::car::{Car, bevy_to_iso};
+use crate::vehicle::{Car, DriveCommand, bevy_to_iso};
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct WheelSample {
@@ -142,4 +143,100 @@ pub fn sample_car(
         shafts_radps: car.driveline.speeds_radps.clone(),
     };
     (s, v)
+}
+
+/// The telemetry of the run: the latest sample every tick, a history at the scene's sample rate.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct Telemetry {
+    /// This tick's sample (the last finite one).
+    pub latest: Option<Sample>,
+    /// The body's velocity at `latest` (Bevy world axes), for the next lateral acceleration.
+    pub latest_velocity: DVec3,
+    /// Samples at the scene's `output.sample_every_s`, and the first tick's.
+    pub history: Vec<Sample>,
+    /// Driveline shaft names, in the order of `Sample::shafts_radps`.
+    pub shaft_names: Vec<String>,
+    /// (t, y) at the scene's requested times.
+    pub y_at: Vec<(f64, Option<f64>)>,
+    /// Heading at t = 0 (degrees), the reference of `stop_after_turn_deg`.
+    pub heading_at_zero_deg: Option<f64>,
+}
+
+impl Telemetry {
+    /// Empty telemetry for a run of this scene with this car.
+    pub fn for_run(settings: &SimSettings, car: &Car) -> Self {
+        Self {
+            shaft_names: car
+                .driveline
+                .shaft_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            y_at: settings
+                .scene
+                .output
+                .y_at_s
+                .iter()
+                .map(|&t| (t, None))
+                .collect(),
+            ..default()
+        }
+    }
+}
+
+/// Advances the clock, takes this tick's sample and decides whether the run is over; systems
+/// comparing or logging samples join [`super::SimSystems::Sampled`], after it.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn take_sample(
+    settings: Res<SimSettings>,
+    mut clock: ResMut<SimClock>,
+    mut status: ResMut<SimStatus>,
+    mut telemetry: ResMut<Telemetry>,
+    command: Res<DriveCommand>,
+    stop_at: Res<StopAtTick>,
+    cars: Query<(&Car, &Transform, &Velocity)>,
+    mut rapier_config: Query<&mut RapierConfiguration>,
+) {
+    let Ok((car, tf, vel)) = cars.single() else {
+        return;
+    };
+    clock.tick += 1;
+    let t = settings.time_at(clock.tick);
+    let dt = settings.dt_s();
+    let prev = telemetry
+        .latest
+        .as_ref()
+        .map(|s| (s, telemetry.latest_velocity));
+    let (sample, v) = sample_car(t, dt, car, tf, vel, &command, prev);
+    let finite = sample.is_finite() && !car.non_finite_force;
+    if finite {
+        if clock.tick.is_multiple_of(settings.sample_every_ticks) || clock.tick == 1 {
+            telemetry.history.push(sample.clone());
+        }
+        for (t_req, y) in telemetry.y_at.iter_mut() {
+            if (t - *t_req).abs() < 0.5 * dt {
+                *y = Some(sample.y_m);
+            }
+        }
+        if telemetry.heading_at_zero_deg.is_none() && t >= -0.5 * dt {
+            telemetry.heading_at_zero_deg = Some(sample.heading_deg);
+        }
+    }
+    let stop = decide_stop(&settings, &mut status, &telemetry, &sample, t, finite).or_else(|| {
+        stop_at
+            .0
+            .is_some_and(|end| clock.tick >= end)
+            .then(|| "reached the end of the recording".to_string())
+    });
+    if finite {
+        telemetry.latest = Some(sample);
+        telemetry.latest_velocity = v;
+    }
+    if let Some(reason) = stop {
+        status.finished = true;
+        status.stop_reason = reason;
+        for mut c in &mut rapier_config {
+            c.physics_pipeline_active = false;
+        }
+    }
 }

@@ -3,14 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
+use super::paper_scenes::paper_scene;
 use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
+    actuator_label, engaged_actuator, final_steer_deg, fmt_opt, run_plan, trajectory,
 };
+use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
-use crate::sim::runner::RunResult;
 
-pub const DURATION_S: f64 = 10.0;
 const KINDS: [DrivelineKind; 2] = [DrivelineKind::SpcTvd, DrivelineKind::RavTvd];
 const STEERS_DEG: [f64; 2] = [0.0, 5.0];
 const ACTUATIONS: [Option<usize>; 3] = [None, Some(0), Some(1)];
@@ -22,33 +22,33 @@ pub struct Case {
     pub result: RunResult,
 }
 
-pub fn run() -> anyhow::Result<Vec<Case>> {
-    let plan: Vec<_> = KINDS
+/// The scene file of each case, in the report's order: SPC-TVD then Rav-TVD, no steer then
+/// 5 degrees, no actuation then actuator 1 then 2.
+fn case_files() -> Vec<String> {
+    KINDS
         .iter()
         .flat_map(|&k| {
-            STEERS_DEG
-                .iter()
-                .flat_map(move |&d| ACTUATIONS.iter().map(move |&a| (k, d, a)))
+            STEERS_DEG.iter().flat_map(move |&d| {
+                ACTUATIONS.iter().map(move |&a| {
+                    let kind = k.code().replace('-', "").to_lowercase();
+                    let act = actuator_label(k, a).to_lowercase();
+                    format!("actuation_{kind}_{d}deg_{act}")
+                })
+            })
         })
-        .collect();
-    let runs = run_plan(plan, |&(k, d, a)| {
-        let mut s = base_scene(
-            format!("actuation-{}-{d}deg-{}", k.code(), actuator_label(k, a)),
-            k,
-            DURATION_S,
-        );
-        if d != 0.0 {
-            s.maneuver.steer_deg = engaged(d);
-        }
-        actuate(&mut s, a, FULL_FORCE_N);
-        s
-    })?;
+        .collect()
+}
+
+/// Runs the twelve cases, each exactly its scene file; what a case is (driveline, steer, actuator)
+/// is read from the scene, so a file and its row cannot disagree.
+pub fn run() -> anyhow::Result<Vec<Case>> {
+    let runs = run_plan(case_files(), |file| paper_scene(file))?;
     Ok(runs
         .into_iter()
-        .map(|((kind, steer_deg, actuation), result)| Case {
-            kind,
-            steer_deg,
-            actuation,
+        .map(|(_, result)| Case {
+            kind: result.scene.driveline.kind,
+            steer_deg: final_steer_deg(&result.scene),
+            actuation: engaged_actuator(&result.scene),
             result,
         })
         .collect())

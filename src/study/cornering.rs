@@ -3,20 +3,23 @@
 
 use std::path::{Path, PathBuf};
 
+use super::paper_scenes::paper_scene;
 use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
+    actuator_label, engaged_actuator, final_steer_deg, fmt_opt, run_plan, study_scene, trajectory,
 };
+use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
-use crate::sim::runner::RunResult;
 
-pub const STEER_DEG: f64 = 5.0;
+/// Long enough for every car to settle on its circle (the SA and OD scenes' own duration).
 pub const DURATION_S: f64 = 20.0;
-const KINDS: [DrivelineKind; 4] = [
-    DrivelineKind::SolidAxle,
-    DrivelineKind::OpenDiff,
-    DrivelineKind::SpcTvd,
-    DrivelineKind::RavTvd,
+/// The paper's scenes of the four drivelines on the 5 degree turn: the SA / OD comparison's, and
+/// each TVD's actuation case with the actuator that tightens a left turn (actuator 2).
+const CASE_FILES: [&str; 4] = [
+    "sa_vs_od_5deg_sa",
+    "sa_vs_od_5deg_od",
+    "actuation_spctvd_5deg_c2",
+    "actuation_ravtvd_5deg_b2",
 ];
 
 pub struct CorneringCase {
@@ -25,23 +28,22 @@ pub struct CorneringCase {
     pub result: RunResult,
 }
 
+/// Runs the four cases, each its scene file run for [`DURATION_S`]; the driveline and its
+/// actuator are read from the scene.
 pub fn run() -> anyhow::Result<Vec<CorneringCase>> {
-    let plan: Vec<(DrivelineKind, Option<usize>)> = KINDS
-        .iter()
-        .map(|&k| (k, k.has_actuators().then_some(1)))
-        .collect();
-    let runs = run_plan(plan, |&(kind, act)| {
-        let mut s = base_scene(format!("cornering-{}", kind.code()), kind, DURATION_S);
-        s.maneuver.steer_deg = engaged(STEER_DEG);
-        actuate(&mut s, act, FULL_FORCE_N);
-        s
+    let runs = run_plan(CASE_FILES.to_vec(), |file| {
+        let kind = paper_scene(file).driveline.kind;
+        study_scene(file, format!("cornering-{}", kind.code()), DURATION_S)
     })?;
     Ok(runs
         .into_iter()
-        .map(|((kind, act), result)| CorneringCase {
-            kind,
-            actuation: actuator_label(kind, act),
-            result,
+        .map(|(_, result)| {
+            let kind = result.scene.driveline.kind;
+            CorneringCase {
+                kind,
+                actuation: actuator_label(kind, engaged_actuator(&result.scene)),
+                result,
+            }
         })
         .collect())
 }
@@ -62,8 +64,11 @@ pub fn to_json(cases: &[CorneringCase]) -> serde_json::Value {
 }
 
 pub fn format_report(cases: &[CorneringCase]) -> String {
+    let steer_deg = cases
+        .first()
+        .map_or(0.0, |c| final_steer_deg(&c.result.scene));
     let mut s = format!(
-        "Cornering, {STEER_DEG} degree left steer at 60 km/h (paper: SPC-TVD tightest, then \
+        "Cornering, {steer_deg} degree left steer at 60 km/h (paper: SPC-TVD tightest, then \
          Rav-TVD, both tighter than OD and SA; the paper gives no numbers here)\n"
     );
     for c in cases {

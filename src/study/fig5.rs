@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::driveline::solve::LinearLoad;
 use crate::driveline::{Driveline, DrivelineKind, DrivelineParams};
+use crate::files::{Existing, write_atomic};
 use crate::plot::{Panel, Series, save_panels};
 
 /// Table 2 loads.
@@ -140,21 +141,23 @@ pub fn format_report(cases: &[Fig5Case; 2]) -> String {
 pub fn write_outputs(cases: &[Fig5Case; 2], dir: &Path) -> anyhow::Result<Vec<std::path::PathBuf>> {
     std::fs::create_dir_all(dir)?;
     let csv_path = dir.join("fig5.csv");
-    let mut w = csv::Writer::from_path(&csv_path)?;
-    w.write_record(
-        ["brake", "time_s"]
-            .into_iter()
-            .map(String::from)
-            .chain(SHAFTS.iter().map(|n| format!("w_{n}_radps"))),
-    )?;
-    for c in cases {
-        for (t, sp) in c.times_s.iter().zip(&c.speeds_radps) {
-            let mut rec = vec![c.brake.to_string(), format!("{t:.4}")];
-            rec.extend(sp.iter().map(|v| format!("{v:.6}")));
-            w.write_record(rec)?;
+    write_atomic(&csv_path, Existing::Replace, |out| {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(
+            ["brake", "time_s"]
+                .into_iter()
+                .map(String::from)
+                .chain(SHAFTS.iter().map(|n| format!("w_{n}_radps"))),
+        )?;
+        for c in cases {
+            for (t, sp) in c.times_s.iter().zip(&c.speeds_radps) {
+                let mut rec = vec![c.brake.to_string(), format!("{t:.4}")];
+                rec.extend(sp.iter().map(|v| format!("{v:.6}")));
+                w.write_record(rec)?;
+            }
         }
-    }
-    w.flush()?;
+        w.flush()
+    })?;
     let panels: Vec<Panel> = cases
         .iter()
         .map(|c| {
@@ -184,4 +187,42 @@ pub fn write_outputs(cases: &[Fig5Case; 2], dir: &Path) -> anyhow::Result<Vec<st
     let png_path = dir.join("fig5.png");
     save_panels(&png_path, &panels, 2, (1400, 560))?;
     Ok(vec![csv_path, png_path])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fig5_brakes_turn_w1_opposite_ways_and_accelerations_are_constant() {
+        let [b1, b2] = run();
+        // B1 (small sun) speeds W1 up relative to W2, B2 (carrier) the mirror image (digest sec. 4).
+        let end1 = b1.speeds_radps.last().unwrap();
+        let end2 = b2.speeds_radps.last().unwrap();
+        assert!(
+            end1[1] - end1[2] > 0.1,
+            "B1: w1 - w2 = {}",
+            end1[1] - end1[2]
+        );
+        assert!(
+            end2[1] - end2[2] < -0.1,
+            "B2: w1 - w2 = {}",
+            end2[1] - end2[2]
+        );
+        // Before the brake acts, the Table 2 torques balance (20 = 10 + 10): nothing moves.
+        let before = b1.speeds_radps[900];
+        assert!(before.iter().all(|v| v.abs() < 1e-12), "{before:?}");
+        // While it acts, the speeds change at exactly the KKT accelerations.
+        let (k0, k1) = (1200, 1800);
+        for i in 0..5 {
+            let rate = (b1.speeds_radps[k1][i] - b1.speeds_radps[k0][i]) / 0.6;
+            assert!((rate - b1.accel_radps2[i]).abs() < 1e-9 * (1.0 + rate.abs()));
+        }
+        // The differential holds: 2 a_in = a_w1 + a_w2.
+        for c in [&b1, &b2] {
+            let a = c.accel_radps2;
+            assert!((2.0 * a[0] - a[1] - a[2]).abs() < 1e-9);
+            assert!(c.max_power_residual_w < 1e-9, "{}", c.max_power_residual_w);
+        }
+    }
 }

@@ -1,68 +1,200 @@
 //! The paper's studies: each one runs, reports a table (ours beside the paper's where the digest
-//! gives a value), returns its JSON and writes its CSV and PNG files.
+//! gives a value), returns its JSON and writes its CSV and PNG files. The vehicle studies take their
+//! cases from `scenes/paper/` ([`paper_scene`]), the one home of the paper's setup.
 
-pub mod actuation;
-pub mod cornering;
-pub mod fig5;
-pub mod sa_od;
-pub mod table3;
-pub mod table4;
-pub mod vehicle_runs;
+mod actuation;
+mod cornering;
+mod fig5;
+mod paper_scenes;
+mod sa_od;
+mod table3;
+mod table4;
+mod vehicle_runs;
 
 use std::path::{Path, PathBuf};
 
+pub use fig5::{Fig5Case, SHAFTS as FIG5_SHAFTS, run as run_fig5};
+pub use paper_scenes::{PAPER_SCENES, paper_scene};
+
 use crate::driveline::configs;
 use crate::driveline::gearsets::RavRatios;
+use crate::files::{Existing, write_atomic};
 
 /// What a study produced.
 pub struct StudyOutput {
+    /// The study's name.
     pub name: &'static str,
+    /// Its result as JSON (a table is an array of rows).
     pub json: serde_json::Value,
+    /// Its report as text, ours beside the paper's values.
     pub report: String,
+    /// The files it wrote.
     pub files: Vec<PathBuf>,
 }
 
-/// Every study `tvdsim paper` knows, with a one-line description.
-pub const STUDIES: &[(&str, &str)] = [
-    (
-        "table1",
-        "the twelve Ravigneaux arrangements and their lever-derived TVD verdicts",
-    ),
-    (
-        "fig5",
-        "equation (7) under the Table 2 torques, each brake from 1 s to 2 s",
-    ),
-    (
-        "sa_od",
-        "SA vs OD on the 5 degree turn: rear tire speeds, traction, loads, tracks",
-    ),
-    (
-        "actuation",
-        "SPC-TVD and Rav-TVD: no / first / second actuator, no steer and 5 degrees",
-    ),
-    (
-        "table3",
-        "Rav-TVD sensitivity: i_sl, i_ss and brake forces +/-10 %, y at 5 s",
-    ),
-    (
-        "table4",
-        "Rav-TVD radius of curvature over speed and steer, no brake / B1 / B2",
-    ),
-    (
-        "cornering",
-        "SA, OD, SPC-TVD and Rav-TVD on the 5 degree, 60 km/h turn",
-    ),
-]
-.as_slice();
+/// One study `tvdsim paper` knows: its name, a line saying what it is, and how to run it.
+pub struct Study {
+    /// The name `--study` takes.
+    pub name: &'static str,
+    /// What it computes, in one line.
+    pub about: &'static str,
+    run: fn(&Path) -> anyhow::Result<StudyOutput>,
+}
 
+/// Every study, in the order `tvdsim paper` runs and lists them: the one list, for the listing,
+/// the check of a name and the dispatch alike.
+pub const STUDIES: &[Study] = &[
+    Study {
+        name: "table1",
+        about: "the twelve Ravigneaux arrangements and their lever-derived TVD verdicts",
+        run: |_| {
+            let ratios = RavRatios::PAPER;
+            let rows: Vec<_> = configs::analyse_all(&ratios)
+                .iter()
+                .map(configs::to_json)
+                .collect();
+            Ok(StudyOutput {
+                name: "table1",
+                json: serde_json::Value::Array(rows),
+                report: configs::format_table(&ratios),
+                files: vec![],
+            })
+        },
+    },
+    Study {
+        name: "fig5",
+        about: "equation (7) under the Table 2 torques, each brake from 1 s to 2 s",
+        run: |out| {
+            let cases = fig5::run();
+            finish(
+                "fig5",
+                &cases,
+                out,
+                fig5::write_outputs,
+                fig5::to_json,
+                fig5::format_report,
+            )
+        },
+    },
+    Study {
+        name: "sa_od",
+        about: "SA vs OD on the 5 degree turn: rear tire speeds, traction, loads, tracks",
+        run: |out| {
+            let runs = sa_od::run()?;
+            finish(
+                "sa_od",
+                &runs[..],
+                out,
+                sa_od::write_outputs,
+                sa_od::to_json,
+                sa_od::format_report,
+            )
+        },
+    },
+    Study {
+        name: "actuation",
+        about: "SPC-TVD and Rav-TVD: no / first / second actuator, no steer and 5 degrees",
+        run: |out| {
+            let cases = actuation::run()?;
+            finish(
+                "actuation",
+                &cases[..],
+                out,
+                actuation::write_outputs,
+                actuation::to_json,
+                actuation::format_report,
+            )
+        },
+    },
+    Study {
+        name: "table3",
+        about: "Rav-TVD sensitivity: i_sl, i_ss and brake forces +/-10 %, y at 5 s",
+        run: |out| {
+            let rows = table3::run()?;
+            finish(
+                "table3",
+                &rows[..],
+                out,
+                table3::write_outputs,
+                table3::to_json,
+                table3::format_report,
+            )
+        },
+    },
+    Study {
+        name: "table4",
+        about: "Rav-TVD radius of curvature over speed and steer, no brake / B1 / B2",
+        run: |out| {
+            let cases = table4::run()?;
+            finish(
+                "table4",
+                &cases[..],
+                out,
+                table4::write_outputs,
+                table4::to_json,
+                table4::format_report,
+            )
+        },
+    },
+    Study {
+        name: "cornering",
+        about: "SA, OD, SPC-TVD and Rav-TVD on the 5 degree, 60 km/h turn",
+        run: |out| {
+            let cases = cornering::run()?;
+            finish(
+                "cornering",
+                &cases[..],
+                out,
+                cornering::write_outputs,
+                cornering::to_json,
+                cornering::format_report,
+            )
+        },
+    },
+];
+
+/// A study's results turned into its output: files, JSON and report.
+fn finish<C: ?Sized>(
+    name: &'static str,
+    cases: &C,
+    out_dir: &Path,
+    write_outputs: fn(&C, &Path) -> anyhow::Result<Vec<PathBuf>>,
+    to_json: fn(&C) -> serde_json::Value,
+    format_report: fn(&C) -> String,
+) -> anyhow::Result<StudyOutput> {
+    Ok(StudyOutput {
+        name,
+        files: write_outputs(cases, out_dir)?,
+        json: to_json(cases),
+        report: format_report(cases),
+    })
+}
+
+/// The study of this name.
+pub fn find(name: &str) -> Option<&'static Study> {
+    STUDIES.iter().find(|s| s.name == name)
+}
+
+/// The names of every study, comma-separated (for "allowed:" in messages).
+pub fn names() -> String {
+    STUDIES
+        .iter()
+        .map(|s| s.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether a study of this name exists.
 pub fn is_known(name: &str) -> bool {
-    STUDIES.iter().any(|(n, _)| *n == name)
+    find(name).is_some()
 }
 
 /// Runs one study by name, writing its files under `out_dir`: its plots and, for a study whose
 /// result is a table (a JSON array of rows), `<name>.csv` with one column per field.
 pub fn run(name: &str, out_dir: &Path) -> anyhow::Result<StudyOutput> {
-    let mut out = run_study(name, out_dir)?;
+    let study = find(name)
+        .ok_or_else(|| anyhow::anyhow!("unknown study '{name}' (allowed: {})", names()))?;
+    let mut out = (study.run)(out_dir)?;
     if let Some(rows) = out.json.as_array() {
         let path = out_dir.join(format!("{}.csv", out.name));
         write_rows_csv(rows, &path)?;
@@ -85,106 +217,19 @@ fn write_rows_csv(rows: &[serde_json::Value], path: &Path) -> anyhow::Result<()>
             other => out.push((key.to_string(), other.to_string())),
         }
     }
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent)?;
-    }
-    let mut w = csv::Writer::from_path(path)?;
-    for (k, row) in rows.iter().enumerate() {
-        let mut flat = Vec::new();
-        for (key, v) in row.as_object().into_iter().flatten() {
-            cells(v, key, &mut flat);
+    write_atomic(path, Existing::Replace, |out| {
+        let mut w = csv::Writer::from_writer(out);
+        for (k, row) in rows.iter().enumerate() {
+            let mut flat = Vec::new();
+            for (key, v) in row.as_object().into_iter().flatten() {
+                cells(v, key, &mut flat);
+            }
+            if k == 0 {
+                w.write_record(flat.iter().map(|(key, _)| key))?;
+            }
+            w.write_record(flat.iter().map(|(_, v)| v))?;
         }
-        if k == 0 {
-            w.write_record(flat.iter().map(|(key, _)| key))?;
-        }
-        w.write_record(flat.iter().map(|(_, v)| v))?;
-    }
-    w.flush()?;
+        w.flush()
+    })?;
     Ok(())
-}
-
-fn run_study(name: &str, out_dir: &Path) -> anyhow::Result<StudyOutput> {
-    match name {
-        "table1" => {
-            let ratios = RavRatios::PAPER;
-            let rows: Vec<_> = configs::analyse_all(&ratios)
-                .iter()
-                .map(configs::to_json)
-                .collect();
-            Ok(StudyOutput {
-                name: "table1",
-                json: serde_json::Value::Array(rows),
-                report: configs::format_table(&ratios),
-                files: vec![],
-            })
-        }
-        "fig5" => {
-            let cases = fig5::run();
-            let files = fig5::write_outputs(&cases, out_dir)?;
-            Ok(StudyOutput {
-                name: "fig5",
-                json: fig5::to_json(&cases),
-                report: fig5::format_report(&cases),
-                files,
-            })
-        }
-        "sa_od" => {
-            let runs = sa_od::run()?;
-            let files = sa_od::write_outputs(&runs, out_dir)?;
-            Ok(StudyOutput {
-                name: "sa_od",
-                json: sa_od::to_json(&runs),
-                report: sa_od::format_report(&runs),
-                files,
-            })
-        }
-        "actuation" => {
-            let cases = actuation::run()?;
-            let files = actuation::write_outputs(&cases, out_dir)?;
-            Ok(StudyOutput {
-                name: "actuation",
-                json: actuation::to_json(&cases),
-                report: actuation::format_report(&cases),
-                files,
-            })
-        }
-        "table3" => {
-            let rows = table3::run()?;
-            let files = table3::write_outputs(&rows, out_dir)?;
-            Ok(StudyOutput {
-                name: "table3",
-                json: table3::to_json(&rows),
-                report: table3::format_report(&rows),
-                files,
-            })
-        }
-        "table4" => {
-            let cases = table4::run()?;
-            let files = table4::write_outputs(&cases, out_dir)?;
-            Ok(StudyOutput {
-                name: "table4",
-                json: table4::to_json(&cases),
-                report: table4::format_report(&cases),
-                files,
-            })
-        }
-        "cornering" => {
-            let cases = cornering::run()?;
-            let files = cornering::write_outputs(&cases, out_dir)?;
-            Ok(StudyOutput {
-                name: "cornering",
-                json: cornering::to_json(&cases),
-                report: cornering::format_report(&cases),
-                files,
-            })
-        }
-        other => anyhow::bail!(
-            "unknown study '{other}' (allowed: {})",
-            STUDIES
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
 }

@@ -3,24 +3,30 @@
 
 use std::path::{Path, PathBuf};
 
-use super::vehicle_runs::{base_scene, engaged, fmt_opt, run_plan};
+use super::paper_scenes::paper_scene;
+use super::vehicle_runs::{fmt_opt, run_plan, study_scene};
+use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, Series, save_panels};
-use crate::sim::runner::RunResult;
-use crate::sim::telemetry::Sample;
+use crate::sim::Sample;
 
-pub const STEER_DEG: f64 = 5.0;
+/// The comparison's length: the first 10 s of the SA and OD scenes (the steer comes on at 0.2 s).
 pub const DURATION_S: f64 = 10.0;
 /// Corner indices of the rear tires (rl = W1, rr = W2).
 const REAR: [(usize, &str); 2] = [(2, "rear left"), (3, "rear right")];
+/// The paper's SA and OD scenes on the 5 degree turn.
+const CASE_FILES: [&str; 2] = ["sa_vs_od_5deg_sa", "sa_vs_od_5deg_od"];
 
+/// Runs SA and OD, each its scene file for [`DURATION_S`].
 pub fn run() -> anyhow::Result<Vec<(DrivelineKind, RunResult)>> {
-    let kinds = vec![DrivelineKind::SolidAxle, DrivelineKind::OpenDiff];
-    run_plan(kinds, |&k| {
-        let mut s = base_scene(format!("sa-od-{}", k.code()), k, DURATION_S);
-        s.maneuver.steer_deg = engaged(STEER_DEG);
-        s
-    })
+    let runs = run_plan(CASE_FILES.to_vec(), |file| {
+        let kind = paper_scene(file).driveline.kind;
+        study_scene(file, format!("sa-od-{}", kind.code()), DURATION_S)
+    })?;
+    Ok(runs
+        .into_iter()
+        .map(|(_, r)| (r.scene.driveline.kind, r))
+        .collect())
 }
 
 /// World position of a rear tire's contact patch from the body pose (flat pad).

@@ -4,11 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::vehicle_runs::{FULL_FORCE_N, actuate, base_scene, run_plan, trajectory};
-use crate::driveline::DrivelineKind;
+use super::vehicle_runs::{run_plan, study_scene, trajectory};
+use crate::analysis::RunResult;
 use crate::plot::{Panel, save_panels};
-use crate::scene::schema::Scene;
-use crate::sim::runner::RunResult;
+use crate::scene::Scene;
 
 pub const VARIATIONS_PCT: [i32; 3] = [-10, 0, 10];
 pub const Y_AT_S: f64 = 5.0;
@@ -61,22 +60,28 @@ impl Row {
     }
 }
 
+/// A row's scene: the calibration row of its brake (`rav_b1_no_steer` / `rav_b2_no_steer`), with
+/// one parameter varied by `pct` percent.
 fn scene(p: Parameter, pct: i32, brake: usize) -> Scene {
     let f = 1.0 + f64::from(pct) / 100.0;
-    let mut s = base_scene(
+    let mut s = study_scene(
+        &format!("rav_b{}_no_steer", brake + 1),
         format!("table3-{}{pct:+}-B{}", p.code(), brake + 1),
-        DrivelineKind::RavTvd,
         Y_AT_S,
     );
     s.output.y_at_s = vec![Y_AT_S];
     let rav = &mut s.driveline.params.rav;
-    let mut force = FULL_FORCE_N;
+    let m = &mut s.maneuver;
+    let force = if brake == 0 {
+        &mut m.actuator1_n
+    } else {
+        &mut m.actuator2_n
+    };
     match p {
         Parameter::ISl => rav.i_sl *= f,
         Parameter::ISs => rav.i_ss *= f,
-        Parameter::ForceB1 | Parameter::ForceB2 => force *= f,
+        Parameter::ForceB1 | Parameter::ForceB2 => force.scale(f),
     }
-    actuate(&mut s, Some(brake), force);
     s
 }
 

@@ -5,13 +5,11 @@
 
 use std::path::{Path, PathBuf};
 
-use super::vehicle_runs::{
-    FULL_FORCE_N, actuate, actuator_label, base_scene, engaged, fmt_opt, run_plan, trajectory,
-};
+use super::vehicle_runs::{actuator_label, engaged, fmt_opt, run_plan, study_scene, trajectory};
+use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, save_panels};
-use crate::scene::schema::{Scene, Schedule};
-use crate::sim::runner::RunResult;
+use crate::scene::{Scene, Schedule};
 
 pub const SPEEDS_KMH: [f64; 4] = [30.0, 60.0, 75.0, 90.0];
 pub const STEERS_DEG: [f64; 4] = [1.0, 3.0, 5.0, 7.0];
@@ -28,14 +26,14 @@ pub struct Case {
     pub result: RunResult,
 }
 
+/// A case's scene: the Rav-TVD actuation case with its brake (`actuation_ravtvd_0deg_*`), at
+/// `speed_kmh`, with `steer_deg` of steer coming on when the paper's does.
 fn scene(speed_kmh: f64, steer_deg: f64, act: Option<usize>) -> Scene {
     let idle = steer_deg == 0.0 && act.is_none();
-    let mut s = base_scene(
-        format!(
-            "table4-{speed_kmh}kmh-{steer_deg}deg-{}",
-            actuator_label(DrivelineKind::RavTvd, act)
-        ),
-        DrivelineKind::RavTvd,
+    let label = actuator_label(DrivelineKind::RavTvd, act);
+    let mut s = study_scene(
+        &format!("actuation_ravtvd_0deg_{}", label.to_lowercase()),
+        format!("table4-{speed_kmh}kmh-{steer_deg}deg-{label}"),
         if idle {
             STRAIGHT_DURATION_S
         } else {
@@ -46,7 +44,6 @@ fn scene(speed_kmh: f64, steer_deg: f64, act: Option<usize>) -> Scene {
     if steer_deg != 0.0 {
         s.maneuver.steer_deg = engaged(steer_deg);
     }
-    actuate(&mut s, act, FULL_FORCE_N);
     s.stop_after_turn_deg = Some(360.0);
     s
 }

@@ -1,30 +1,42 @@
-//! Shared pieces of the paper's vehicle studies: scenes built from the paper's defaults, parallel
+//! Shared pieces of the paper's vehicle studies: their scenes (from `scenes/paper/`), parallel
 //! runs (one App per worker thread) and trajectory series for the plots.
 
 use std::path::Path;
 
 use rayon::prelude::*;
 
+use super::paper_scenes::paper_scene;
+use crate::analysis::{RunResult, run_scene};
 use crate::driveline::DrivelineKind;
 use crate::plot::Series;
-use crate::scene::schema::{Scene, Schedule};
-use crate::sim::runner::{RunResult, run_scene};
+use crate::scene::{Scene, Schedule};
 
-/// When the paper's steer and actuators come on (s).
+/// When the paper's steer comes on (s), as in its scenes' steer and actuator schedules.
 pub const ENGAGE_S: f64 = 0.2;
-/// Full press-on force (paper: 7200 N, 230 N m).
-pub const FULL_FORCE_N: f64 = 7200.0;
 
-/// A scene with the paper's defaults (60 km/h, launch from -6 s) for one driveline.
-pub fn base_scene(name: String, kind: DrivelineKind, duration_s: f64) -> Scene {
-    let mut s = Scene {
-        name,
-        duration_s,
-        ..Scene::default()
-    };
-    s.driveline.kind = kind;
+/// A study's case: the paper's scene `scenes/paper/<file>.ron`, named for the study and run for
+/// `duration_s`, sampled every 20 ms (50 ms past a minute, to keep long runs' histories small).
+pub fn study_scene(file: &str, name: String, duration_s: f64) -> Scene {
+    let mut s = paper_scene(file);
+    s.name = name;
+    s.duration_s = duration_s;
     s.output.sample_every_s = if duration_s > 60.0 { 0.05 } else { 0.02 };
     s
+}
+
+/// The steer a scene ends up at (degrees), from its schedule.
+pub fn final_steer_deg(s: &Scene) -> f64 {
+    let steer = &s.maneuver.steer_deg;
+    steer.points.last().map_or(steer.initial, |p| p.1)
+}
+
+/// Which actuator a scene engages (0 or 1), if any.
+pub fn engaged_actuator(s: &Scene) -> Option<usize> {
+    let m = &s.maneuver;
+    let on = |sch: &Schedule| sch.initial > 0.0 || sch.points.iter().any(|p| p.1 > 0.0);
+    [on(&m.actuator1_n), on(&m.actuator2_n)]
+        .iter()
+        .position(|&a| a)
 }
 
 /// A command that steps from 0 to `value` at [`ENGAGE_S`].
@@ -33,15 +45,6 @@ pub fn engaged(value: f64) -> Schedule {
         initial: 0.0,
         points: vec![(ENGAGE_S, value)],
         ..Schedule::default()
-    }
-}
-
-/// Engages actuator `index` (0 or 1) at `force_n`; `None` leaves both open.
-pub fn actuate(scene: &mut Scene, index: Option<usize>, force_n: f64) {
-    match index {
-        Some(0) => scene.maneuver.actuator1_n = engaged(force_n),
-        Some(_) => scene.maneuver.actuator2_n = engaged(force_n),
-        None => {}
     }
 }
 

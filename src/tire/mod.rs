@@ -1,12 +1,12 @@
 //! Tyre model: Pacejka Magic Formula 5.2 steady-state forces with a transient
 //! (relaxation-length) slip model that stays well behaved at standstill.
 //!
-//! * [`magic_formula`]: MF 5.2 pure and combined slip (Pacejka, *Tyre and Vehicle Dynamics*,
+//! * `magic_formula`: MF 5.2 pure and combined slip (Pacejka, *Tyre and Vehicle Dynamics*,
 //!   2nd ed., section 4.3.2, eqs. 4.E1-4.E67), ISO sign convention;
-//! * [`coefficients`]: [`MfCoefficients`], whose default is Pacejka's 205/60R15 car tyre;
-//! * [`tir`]: reading (and writing) MF-Tyre property files;
-//! * [`slip`]: the carcass-deflection state [`TireState`] and its backward-Euler step;
-//! * [`contact`]: [`TireModel`], the per-wheel API the vehicle and driveline call.
+//! * `coefficients`: [`MfCoefficients`], whose default is Pacejka's 205/60R15 car tyre;
+//! * `tir`: reading (and writing) MF-Tyre property files;
+//! * `slip`: the carcass-deflection state [`TireState`] and its backward-Euler step;
+//! * `contact`: [`TireModel`], the per-wheel API the vehicle and driveline call.
 //!
 //! Per wheel and step the simulator does
 //!
@@ -19,11 +19,11 @@
 //! `fy_n > 0` pushes left (it opposes a contact point sliding right), and `dfx_domega` lets the
 //! wheel-spin equation `J domega/dt = T - fx Re` be solved implicitly.
 
-pub mod coefficients;
-pub mod contact;
-pub mod magic_formula;
-pub mod slip;
-pub mod tir;
+mod coefficients;
+mod contact;
+mod magic_formula;
+mod slip;
+mod tir;
 
 pub use coefficients::MfCoefficients;
 pub use contact::{ContactForces, ContactInput, TireModel};

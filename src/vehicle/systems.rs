@@ -7,11 +7,11 @@ use bevy_rapier3d::prelude::*;
 
 use super::aero::drag_force_n;
 use super::car::{Car, Contact, iso_to_bevy};
+use super::command::DriveCommand;
 use super::controller::drive_torque_nm;
 use super::steering::ackermann_angles_rad;
 use super::suspension::{ray_length_m, strut_force_n};
 use crate::driveline::solve::LinearLoad;
-use crate::sim::command::DriveCommand;
 use crate::tire::{ContactForces, ContactInput};
 
 /// Speed below which rolling resistance fades out smoothly (m/s), so a parked wheel sees no

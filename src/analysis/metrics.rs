@@ -2,10 +2,9 @@
 //! steady part), peak lateral acceleration, and the outcome.
 
 use super::circle_fit::fit_circle;
-use super::telemetry::Sample;
-use super::{SimStatus, Telemetry};
-use crate::scene::schema::{Outcome, Scene};
-use crate::sim::summary::RunSummary;
+use super::summary::RunSummary;
+use crate::scene::{Outcome, Scene};
+use crate::sim::{SPIN_SIDESLIP_DEG, Sample, SimStatus, Telemetry};
 
 /// A trajectory that turns less than this over its steady part is straight (degrees).
 pub const STRAIGHT_TURN_DEG: f64 = 0.5;
@@ -86,7 +85,7 @@ pub fn summarize(
     } else if let Some(t) = status.spin_at_s {
         (
             Outcome::Spin,
-            format!("sideslip exceeded {SPIN_SIDESLIP_DEG_TEXT} degrees at t = {t:.2} s"),
+            format!("sideslip exceeded {SPIN_SIDESLIP_DEG} degrees at t = {t:.2} s"),
         )
     } else if r.circle_fit_m.is_some() {
         (
@@ -131,5 +130,3 @@ pub fn summarize(
         diverged_at_s: status.diverged_at_s,
     }
 }
-
-const SPIN_SIDESLIP_DEG_TEXT: &str = "45";

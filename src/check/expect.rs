@@ -1,7 +1,7 @@
 //! Checking a run's summary against the scene's expectations (`tvdsim check`).
 
-use super::schema::Expectations;
-use crate::sim::summary::RunSummary;
+use crate::analysis::RunSummary;
+use crate::scene::Expectations;
 
 /// The result of one expectation.
 #[derive(Debug, Clone, PartialEq)]
@@ -143,7 +143,7 @@ fn num(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::schema::Outcome;
+    use crate::scene::Outcome;
 
     fn summary() -> RunSummary {
         RunSummary {

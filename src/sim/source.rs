@@ -1,0 +1,41 @@
+//! Who writes this tick's [`DriveCommand`]: exactly one source a tick. The scene's maneuver
+//! timeline is sim's own; a driver (the window) or a replay writes it from outside, each only while
+//! [`CommandSource`] names it, so no two writers ever race for the command.
+
+use bevy::prelude::*;
+
+use super::settings::{SimClock, SimSettings};
+use crate::scene::Maneuver;
+use crate::vehicle::DriveCommand;
+
+/// Who writes the command this tick.
+#[derive(Resource, Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum CommandSource {
+    /// The scene's maneuver timeline.
+    #[default]
+    Timeline,
+    /// A driver outside the simulation plugin (the window's keyboard, gamepad and UI, or a test's
+    /// own code) writes `DriveCommand`.
+    Driver,
+    /// A replay's recorded commands are fed back, and nothing else may write the command.
+    Replay,
+}
+
+/// The maneuver's command at time `t_s` (0 = start of the measured part).
+pub fn maneuver_command(m: &Maneuver, t_s: f64) -> DriveCommand {
+    DriveCommand {
+        target_speed_kmh: m.target_speed_kmh.value_at(t_s),
+        steer_deg: m.steer_deg.value_at(t_s),
+        actuator_n: [m.actuator1_n.value_at(t_s), m.actuator2_n.value_at(t_s)],
+        throttle: None,
+    }
+}
+
+/// Writes the timeline's command for this tick (runs only while the source is the timeline).
+pub(super) fn timeline_command(
+    settings: Res<SimSettings>,
+    clock: Res<SimClock>,
+    mut command: ResMut<DriveCommand>,
+) {
+    *command = maneuver_command(&settings.scene.maneuver, settings.time_at(clock.tick));
+}

@@ -1,0 +1,21 @@
+//! The car's input for one physics tick: a [`DriveCommand`] (target speed or throttle, steer,
+//! actuator forces). The simulation writes it from exactly one source each tick (the scene's
+//! timeline, a driver or a replay); the vehicle systems and the recorder read it.
+
+use bevy::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What the driver asks of the car this tick.
+#[derive(Resource, Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct DriveCommand {
+    /// Speed the speed controller holds (km/h), unless `throttle` is given.
+    pub target_speed_kmh: f64,
+    /// Mean front-wheel steer angle (degrees, positive = left).
+    pub steer_deg: f64,
+    /// Press-on force of actuator 1 and 2 (N).
+    pub actuator_n: [f64; 2],
+    /// Direct throttle, a fraction -1..1 of the drive-torque limit, in place of the speed
+    /// controller (the window's throttle mode); `None` = hold `target_speed_kmh`.
+    #[serde(default)]
+    pub throttle: Option<f64>,
+}
