@@ -17,9 +17,13 @@ use nalgebra::DMatrix;
 /// A fitted circle (m): centre, radius and the RMS of the points' radial residuals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Circle {
+    /// Centre x (m).
     pub cx: f64,
+    /// Centre y (m).
     pub cy: f64,
+    /// Radius (m).
     pub radius: f64,
+    /// RMS of the points' distances from the circle (m).
     pub rms_residual: f64,
 }
 

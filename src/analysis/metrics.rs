@@ -19,12 +19,18 @@ pub fn steady_part<'a>(scene: &Scene, history: &'a [Sample]) -> &'a [Sample] {
     &history[k..]
 }
 
+/// Two estimates of the radius of curvature of a steady part of a run.
 pub struct Radii {
+    /// Least-squares circle through the trajectory (m); `None` when the part is straight.
     pub circle_fit_m: Option<f64>,
+    /// Mean speed over mean yaw rate (m); `None` when the part is straight.
     pub speed_over_yaw_m: Option<f64>,
+    /// Heading change over the part (degrees).
     pub arc_deg: f64,
 }
 
+/// The radii of a steady part: straight (both `None`) when it turns less than
+/// [`STRAIGHT_TURN_DEG`] or has fewer than 3 samples.
 pub fn radii(steady: &[Sample]) -> Radii {
     let arc_deg = match (steady.first(), steady.last()) {
         (Some(a), Some(b)) => (b.heading_deg - a.heading_deg).abs(),

@@ -9,6 +9,7 @@ pub struct CheckResult {
     /// Short and unique within a scene: `y(5.0 s)`, `radius`, `outcome`,
     /// `max lateral acceleration`, `final speed`.
     pub name: String,
+    /// Whether the run met it.
     pub passed: bool,
     /// What was measured against what was expected, e.g. `y(5.0 s) = 2.013 m, expected [1.9, 2.1]`.
     pub detail: String,

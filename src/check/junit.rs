@@ -10,6 +10,7 @@ pub struct SuiteCase {
     pub scene: String,
     /// Scene file (the `file` attribute).
     pub file: String,
+    /// Each expectation's result (empty when the scene could not run).
     pub results: Vec<CheckResult>,
     /// Wall-clock time of the scene (s).
     pub time_s: f64,

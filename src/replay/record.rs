@@ -49,6 +49,7 @@ fn open_segment(mut started: MessageReader<RunStarted>, mut recording: ResMut<Re
 /// a lower rate. The simulation plugin's restart opens a new segment.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct Recording {
+    /// A state sample is kept every this many ticks.
     pub sample_every_ticks: u64,
     /// Finished segments, then the current one.
     pub segments: Vec<Segment>,
@@ -58,6 +59,7 @@ pub struct Recording {
 }
 
 impl Recording {
+    /// An empty recording that keeps every segment, sampling every `sample_every_ticks` ticks.
     pub fn new(sample_every_ticks: u64) -> Self {
         Self {
             sample_every_ticks,
@@ -103,6 +105,7 @@ impl Recording {
 /// Present while a replay drives the run: the recorded commands, fed at their ticks.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct ReplayFeed {
+    /// (tick, command) at every change, in tick order; each holds until the next.
     pub commands: Vec<(u64, DriveCommand)>,
 }
 

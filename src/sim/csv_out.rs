@@ -5,6 +5,7 @@ use std::io::Write;
 use super::telemetry::Sample;
 use crate::vehicle::CORNER_NAMES;
 
+/// The CSV's column names for a driveline with these shafts and actuators.
 pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
     let mut h: Vec<String> = [
         "t_s",
@@ -39,6 +40,7 @@ pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<Strin
     h
 }
 
+/// One sample as a CSV row, in [`header`]'s columns.
 pub fn row(s: &Sample) -> Vec<String> {
     let f = |v: f64| format!("{v:.6}");
     let mut r = vec![

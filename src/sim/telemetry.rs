@@ -11,46 +11,73 @@ use super::stop::{SimStatus, decide_stop};
 use crate::driveline::SlipState;
 use crate::vehicle::{Car, DriveCommand, bevy_to_iso};
 
+/// One wheel after a tick; tire quantities in the wheel frame (ISO: x along the wheel's heading,
+/// y to its left).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct WheelSample {
+    /// Spin speed (rad/s, positive rolling forward).
     pub omega_radps: f64,
+    /// Longitudinal slip (the tire state's transient value, dimensionless).
     pub kappa: f64,
+    /// Slip angle (degrees).
     pub alpha_deg: f64,
+    /// Longitudinal tire force (N, positive drives).
     pub fx_n: f64,
+    /// Lateral tire force (N, positive pushes left).
     pub fy_n: f64,
+    /// Normal load (N).
     pub fz_n: f64,
 }
 
+/// One actuator (brake or clutch) after a tick.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct ActuatorSample {
+    /// Press-on force commanded (N).
     pub force_n: f64,
+    /// Friction torque it carried (N m).
     pub torque_nm: f64,
+    /// Open, stuck or slipping.
     pub state: SlipState,
 }
 
 /// The car's state after one tick. World frame: x forward at the start, y to the left (ISO).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Sample {
+    /// Scene time at the end of the tick (s, 0 = start of the measured part).
     pub t_s: f64,
+    /// CG position, forward of the start (m).
     pub x_m: f64,
+    /// CG position, left of the start (m).
     pub y_m: f64,
     /// Unwrapped heading (degrees, positive = turned left).
     pub heading_deg: f64,
+    /// Speed of the CG (km/h).
     pub speed_kmh: f64,
+    /// Yaw rate (degrees/s, positive turning left).
     pub yaw_rate_degps: f64,
+    /// Acceleration along the body's left axis (m/s^2, positive to the left).
     pub lateral_accel_mps2: f64,
+    /// Body sideslip angle at the CG (degrees; 0 below 0.5 m/s).
     pub sideslip_deg: f64,
+    /// Roll angle (degrees, positive = left side up).
     pub roll_deg: f64,
     /// Body up-axis vertical component (1 upright, < 0 upside down).
     pub up_z: f64,
+    /// Drive torque at the propshaft this tick (N m).
     pub drive_torque_nm: f64,
+    /// The tick's command.
     pub command: DriveCommand,
+    /// The four wheels in corner order (fl, fr, rl = W1, rr = W2).
     pub wheels: [WheelSample; 4],
+    /// Actuator 1 and 2 (zero for SA and OD).
     pub actuators: [ActuatorSample; 2],
+    /// Every driveline shaft's speed (rad/s), in network order.
     pub shafts_radps: Vec<f64>,
 }
 
 impl Sample {
+    /// Whether every body, wheel and shaft quantity is finite (a run that is not stops as
+    /// diverged).
     pub fn is_finite(&self) -> bool {
         let body = [
             self.x_m,

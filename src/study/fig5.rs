@@ -22,7 +22,9 @@ pub const SHAFTS: [&str; 5] = ["in", "w1", "w2", "b1", "b2"];
 
 /// One brake case: time series and the accelerations while the brake acts.
 pub struct Fig5Case {
+    /// The brake applied: B1 or B2.
     pub brake: &'static str,
+    /// Sample times (s), every step.
     pub times_s: Vec<f64>,
     /// speeds[k][i]: shaft SHAFTS[i] at times_s[k], rad/s.
     pub speeds_radps: Vec<[f64; 5]>,
@@ -85,6 +87,7 @@ pub fn run_case(brake: usize) -> Fig5Case {
     }
 }
 
+/// Runs both cases: B1, then B2.
 pub fn run() -> [Fig5Case; 2] {
     [run_case(0), run_case(1)]
 }

@@ -13,7 +13,6 @@ mod vehicle_runs;
 
 use std::path::{Path, PathBuf};
 
-pub use fig5::{Fig5Case, SHAFTS as FIG5_SHAFTS, run as run_fig5};
 pub use paper_scenes::{PAPER_SCENES, paper_scene};
 
 use crate::driveline::configs;
