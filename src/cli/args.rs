@@ -1,0 +1,210 @@
+//! The command line's grammar: one clap struct per command, so each command's function takes its
+//! own arguments whole (adding a flag touches the struct and the one function that reads it).
+//!
+//! The `///` comments on the commands and on the fields are the `--help` text, word for word; the
+//! structs and the fields that have no help line carry `//` comments instead, because clap turns a
+//! doc comment into help text.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// `tvdsim [COMMAND]`: the whole command line, parsed.
+#[derive(Parser, Debug)]
+#[command(
+    name = "tvdsim",
+    version,
+    about = "Torque vectoring driveline simulator",
+    long_about = None
+)]
+pub struct Cli {
+    // The command; none opens the window on the test pad, as `tvdsim drive` does.
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+}
+
+/// The commands; each variant's doc comment is its line in `tvdsim --help`.
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// The twelve Ravigneaux connection arrangements (paper Table 1), analysed from the lever.
+    Configs(ConfigsArgs),
+    /// Run scenes headless and write their CSV time series and JSON summaries.
+    Run(RunArgs),
+    /// Recorded runs: play one in the window (`tvdsim replay FILE`), verify that it re-simulates
+    /// bit for bit, or export it to CSV.
+    Replay(ReplayArgs),
+    /// Run scenes and check their expectations; exit code 0 only if all hold.
+    Check(CheckArgs),
+    /// Open the simulator window on a scene (the default: the Rav-TVD on the pad, keyboard driving).
+    Drive(DriveArgs),
+    /// Reproduce the reference paper's studies.
+    Paper(PaperArgs),
+}
+
+// `tvdsim configs`: the ratios to analyse the twelve arrangements at.
+#[derive(Args, Debug)]
+pub(crate) struct ConfigsArgs {
+    /// Ring / large-sun ratio i_sl (must satisfy i_ss > i_sl > 1).
+    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    pub(crate) i_sl: f64,
+    /// Ring / small-sun ratio i_ss.
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub(crate) i_ss: f64,
+    /// Print a JSON array instead of the table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+// `tvdsim run`: the scenes and where their outputs go.
+#[derive(Args, Debug)]
+pub(crate) struct RunArgs {
+    // The scene files to run, on all cores.
+    #[arg(required = true)]
+    pub(crate) scenes: Vec<PathBuf>,
+    /// Folder for `<scene>.csv` and `<scene>.json`.
+    #[arg(long, default_value = "out/run")]
+    pub(crate) out: PathBuf,
+    /// Print one JSON summary per scene on stdout.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// No progress bars or file notes.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+    /// Record the run (one scene) to this replay file; an existing file is never replaced.
+    #[arg(long)]
+    pub(crate) record: Option<PathBuf>,
+}
+
+// `tvdsim replay`: a subcommand, or a file to play in the window.
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub(crate) struct ReplayArgs {
+    // `verify` or `export`; none plays [`PlayArgs::file`] in the window.
+    #[command(subcommand)]
+    pub(crate) action: Option<ReplayAction>,
+    // What to play when there is no subcommand.
+    #[command(flatten)]
+    pub(crate) play: PlayArgs,
+}
+
+/// The subcommands of `tvdsim replay`.
+#[derive(Subcommand, Debug)]
+pub(crate) enum ReplayAction {
+    /// Re-simulate headless and compare with the recorded samples; exit 0 only if identical.
+    Verify(VerifyArgs),
+    /// Re-simulate and write the same CSV columns as `tvdsim run`.
+    Export(ExportArgs),
+}
+
+// `tvdsim replay FILE`: playback in the window.
+#[derive(Args, Debug, Default)]
+pub(crate) struct PlayArgs {
+    /// The replay to play in the window, with a timeline.
+    pub(crate) file: Option<PathBuf>,
+    /// Save a PNG of the window at scene time --after, then exit.
+    #[arg(long)]
+    pub(crate) screenshot: Option<PathBuf>,
+    /// Timeline time (s) of the screenshot.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) after: f64,
+    /// Start playback this many seconds into the timeline.
+    #[arg(long, default_value_t = 0.0)]
+    pub(crate) at: f64,
+}
+
+// `tvdsim replay verify FILE`.
+#[derive(Args, Debug)]
+pub(crate) struct VerifyArgs {
+    // The replay file to re-simulate.
+    pub(crate) file: PathBuf,
+}
+
+// `tvdsim replay export FILE --csv OUT`.
+#[derive(Args, Debug)]
+pub(crate) struct ExportArgs {
+    // The replay file to re-simulate.
+    pub(crate) file: PathBuf,
+    // The CSV of the first segment; later segments get `-segN` before the extension.
+    #[arg(long)]
+    pub(crate) csv: PathBuf,
+}
+
+// `tvdsim check`: the scenes and where the JUnit report goes.
+#[derive(Args, Debug)]
+pub(crate) struct CheckArgs {
+    // The scene files to run and check, on all cores.
+    #[arg(required = true)]
+    pub(crate) scenes: Vec<PathBuf>,
+    /// Write JUnit XML here.
+    #[arg(long)]
+    pub(crate) junit: Option<PathBuf>,
+    // No progress bars.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+// `tvdsim drive` (and `tvdsim` alone, with these defaults).
+#[derive(Args, Debug, Default)]
+pub(crate) struct DriveArgs {
+    // The scene to drive; none puts the Rav-TVD on the test pad.
+    pub(crate) scene: Option<PathBuf>,
+    /// Save a PNG of the window at scene time --after, then exit.
+    #[arg(long)]
+    pub(crate) screenshot: Option<PathBuf>,
+    /// Scene time (s, 0 = end of the launch) of the screenshot.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) after: f64,
+    /// Record the drive from the start into this file (saved when recording stops or the
+    /// window closes; an existing file is never replaced).
+    #[arg(long)]
+    pub(crate) record: Option<PathBuf>,
+}
+
+// `tvdsim paper`: which studies, and where their files go.
+#[derive(Args, Debug)]
+pub(crate) struct PaperArgs {
+    /// Run only this study (repeatable); see --list.
+    #[arg(long = "study")]
+    pub(crate) studies: Vec<String>,
+    /// List the studies and exit.
+    #[arg(long)]
+    pub(crate) list: bool,
+    /// Print one JSON object keyed by study.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Folder for CSV and PNG outputs.
+    #[arg(long, default_value = "out/paper")]
+    pub(crate) out: PathBuf,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_grammar_is_consistent() {
+        // clap checks conflicting names, bad defaults and the like only when asked
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn no_command_and_an_empty_drive_mean_the_same_drive() {
+        let Cli { command: None } = Cli::parse_from(["tvdsim"]) else {
+            panic!("no command expected");
+        };
+        let Some(Command::Drive(d)) = Cli::parse_from(["tvdsim", "drive"]).command else {
+            panic!("drive expected");
+        };
+        let default = DriveArgs::default();
+        assert_eq!(
+            (d.scene, d.screenshot, d.after, d.record),
+            (
+                default.scene,
+                default.screenshot,
+                default.after,
+                default.record
+            )
+        );
+    }
+}

@@ -1,0 +1,48 @@
+//! `tvdsim drive` (and `tvdsim` alone): the window on a scene or on the test pad, or one line
+//! saying why it cannot open.
+
+use std::path::PathBuf;
+
+use super::Exit;
+use super::args::DriveArgs;
+use super::scenes::{load_scenes, scene_dir};
+use super::window::{check_window_args, window_result};
+
+/// Opens the window; an existing `--record` file is refused before anything else, so it is kept.
+pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
+    if let Some(f) = &args.record
+        && f.exists()
+    {
+        return Err(Exit::Usage(format!(
+            "--record {}: the file exists already; a recording is never overwritten",
+            f.display()
+        )));
+    }
+    check_window_args(args.after)?;
+    let (scene, dir) = match &args.scene {
+        Some(p) => (
+            load_scenes(std::slice::from_ref(p))?.remove(0),
+            scene_dir(p),
+        ),
+        None => (
+            crate::scene::Scene {
+                name: "test pad".to_string(),
+                duration_s: 3600.0,
+                ..Default::default()
+            },
+            PathBuf::from("."),
+        ),
+    };
+    let scene = scene.with_files_from(&dir);
+    let car = crate::sim::runner::build_car(&scene, &dir)?;
+    window_result(crate::gui::run_window(
+        scene,
+        car,
+        crate::gui::DriveOptions {
+            screenshot: args.screenshot.clone(),
+            after_s: args.after,
+            record: args.record.clone(),
+        },
+        None,
+    ))
+}

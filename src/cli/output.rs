@@ -1,0 +1,165 @@
+//! Everything the commands write: stdout JSON, the one-line run summary, and files. Every file
+//! goes through [`write_atomic`], so an interrupted or failed write never leaves a truncated file
+//! under the real name. (Recordings are written by [`crate::replay::Replay::write_new`], which is
+//! atomic too and also refuses an existing file.)
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::Exit;
+use crate::sim::runner::RunResult;
+use crate::sim::summary::RunSummary;
+
+/// Prints `v` pretty on stdout, with a newline.
+pub(super) fn print_json(v: &serde_json::Value) -> Result<(), Exit> {
+    let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("stdout: {e}"));
+    let mut out = std::io::stdout().lock();
+    serde_json::to_writer_pretty(&mut out, v).map_err(|e| fail(&e))?;
+    writeln!(out).map_err(|e| fail(&e))
+}
+
+/// `v` as one line of JSON.
+pub(super) fn json_line(v: &impl serde::Serialize) -> Result<String, Exit> {
+    serde_json::to_string(v).map_err(|e| Exit::Failure(e.to_string()))
+}
+
+/// Writes `path` by `write` into a temporary file beside it (`.<name>.tmp`) and renames that into
+/// place: the real name holds either its old content or the whole new one. An existing file is
+/// replaced; commands that must never replace one (recordings) check before they start.
+pub(super) fn write_atomic<E: std::fmt::Display>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+) -> Result<(), Exit> {
+    let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("{}: {e}", path.display()));
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let file = File::create(&tmp).map_err(|e| fail(&e))?;
+    let mut out = BufWriter::new(file);
+    let written = write(&mut out)
+        .map_err(|e| fail(&e))
+        .and_then(|()| out.flush().map_err(|e| fail(&e)));
+    drop(out);
+    if let Err(e) = written {
+        // the partial file is ours and useless; the error that matters is the write's
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, path).map_err(|e| fail(&e))
+}
+
+/// A run's time series as CSV at `path` (the columns of `sim::csv_out`), written atomically.
+pub(super) fn write_run_csv(r: &RunResult, path: &Path) -> Result<(), Exit> {
+    write_atomic(path, |out| {
+        crate::sim::csv_out::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
+    })
+}
+
+/// Writes `<scene>.csv` and `<scene>.json` under `dir`, creating it (each run replaces its own
+/// earlier outputs, and the caller says so); returns the two paths.
+pub(super) fn write_run_outputs(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, Exit> {
+    std::fs::create_dir_all(dir).map_err(|e| Exit::Failure(format!("{}: {e}", dir.display())))?;
+    let stem = file_stem_for(&r.summary.scene);
+    let csv_path = dir.join(format!("{stem}.csv"));
+    let json_path = dir.join(format!("{stem}.json"));
+    write_run_csv(r, &csv_path)?;
+    let json =
+        serde_json::to_string_pretty(&r.summary).map_err(|e| Exit::Failure(e.to_string()))?;
+    write_atomic(&json_path, |out| writeln!(out, "{json}"))?;
+    Ok(vec![csv_path, json_path])
+}
+
+/// A scene name as a file stem: ASCII letters, digits, `-` and `_` kept, anything else `_`.
+fn file_stem_for(scene_name: &str) -> String {
+    scene_name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// The CSV file of segment `k` (0-based): `OUT` for the first, `OUT` with `-segN` before the
+/// extension for the others, since each segment may be a different driveline with other columns.
+pub(super) fn segment_csv_path(out: &Path, k: usize) -> PathBuf {
+    if k == 0 {
+        return out.to_path_buf();
+    }
+    let stem = out.file_stem().unwrap_or_default().to_string_lossy();
+    let ext = out
+        .extension()
+        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
+    out.with_file_name(format!("{stem}-seg{}{ext}", k + 1))
+}
+
+fn opt(v: Option<f64>, unit: &str) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.2} {unit}"))
+}
+
+/// The one-line summary `tvdsim run` prints per scene (with its newline).
+pub(super) fn format_summary(s: &RunSummary) -> String {
+    let ys: Vec<String> = s
+        .y_at
+        .iter()
+        .map(|(t, y)| format!("y({t} s) = {}", opt(*y, "m")))
+        .collect();
+    format!(
+        "{} [{}]: {} ({}); t = {:.2} s, end at ({:.2}, {:.2}) m, heading {:.2} deg, {:.1} km/h; {}; \
+         radius {} (fit) / {} (v/r); peak a_y {:.2} m/s^2; {:.0}x real time\n",
+        s.scene,
+        s.driveline,
+        s.outcome.label(),
+        s.outcome_reason,
+        s.sim_time_s,
+        s.final_position_m[0],
+        s.final_position_m[1],
+        s.final_heading_deg,
+        s.final_speed_kmh,
+        ys.join(", "),
+        opt(s.radius_m, "m"),
+        opt(s.radius_yaw_m, "m"),
+        s.peak_lateral_accel_mps2,
+        s.real_time_factor
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn later_segments_get_their_number_before_the_extension() {
+        let out = Path::new("dir/run.csv");
+        assert_eq!(segment_csv_path(out, 0), out);
+        assert_eq!(segment_csv_path(out, 1), Path::new("dir/run-seg2.csv"));
+        assert_eq!(segment_csv_path(Path::new("run"), 2), Path::new("run-seg3"));
+    }
+
+    #[test]
+    fn a_scene_name_becomes_a_safe_file_stem() {
+        assert_eq!(file_stem_for("paper-rav b2/x.y"), "paper-rav_b2_x_y");
+    }
+
+    #[test]
+    fn an_atomic_write_replaces_the_file_whole_and_a_failed_one_leaves_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.csv");
+        std::fs::write(&path, "old").unwrap();
+        write_atomic(&path, |out| write!(out, "new")).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        let err = write_atomic(&path, |out| {
+            write!(out, "half")?;
+            Err(std::io::Error::other("disk full"))
+        })
+        .unwrap_err();
+        assert_eq!(err.code(), 1);
+        assert!(err.message().contains("a.csv") && err.message().contains("disk full"));
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        // no temporary file is left behind
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

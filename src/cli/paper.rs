@@ -1,0 +1,49 @@
+//! `tvdsim paper`: the reference paper's studies, each a report (or JSON) and files in `--out`.
+
+use super::Exit;
+use super::args::PaperArgs;
+use super::output::print_json;
+use crate::study;
+
+/// Lists the studies, or runs the chosen ones in the order given (all of them, in the list's order,
+/// if none is chosen); an unknown name is bad input, answered with the known ones.
+pub(super) fn run(args: &PaperArgs) -> Result<(), Exit> {
+    if args.list {
+        for (name, what) in study::STUDIES {
+            println!("{name:<10} {what}");
+        }
+        return Ok(());
+    }
+    for s in &args.studies {
+        if !study::is_known(s) {
+            return Err(Exit::Usage(format!(
+                "--study {s}: unknown study (allowed: {})",
+                study::STUDIES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+    }
+    let names: Vec<&str> = if args.studies.is_empty() {
+        study::STUDIES.iter().map(|(n, _)| *n).collect()
+    } else {
+        args.studies.iter().map(String::as_str).collect()
+    };
+    let mut obj = serde_json::Map::new();
+    for name in names {
+        let out = study::run(name, &args.out)?;
+        if !args.json {
+            println!("== {} ==\n{}", out.name, out.report);
+        }
+        for f in &out.files {
+            eprintln!("wrote {}", f.display());
+        }
+        obj.insert(out.name.to_string(), out.json);
+    }
+    if args.json {
+        print_json(&serde_json::Value::Object(obj))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,60 @@
+//! Loading and running scenes, shared by `run` and `check`: every file is read before anything
+//! runs, then the runs go on all cores with a progress bar each.
+
+use std::path::{Path, PathBuf};
+
+use super::Exit;
+use crate::scene::Scene;
+use crate::sim::runner::RunResult;
+
+/// Loads every scene first, so a bad file stops the command before anything runs (exit code 2,
+/// with the loader's file:line:column, field and allowed values).
+pub(super) fn load_scenes(paths: &[PathBuf]) -> Result<Vec<Scene>, Exit> {
+    paths
+        .iter()
+        .map(|p| crate::scene::load::load_scene(p).map_err(|e| Exit::Usage(e.to_string())))
+        .collect()
+}
+
+/// The folder a scene's relative files (tire files) are read from: the scene file's own.
+pub(super) fn scene_dir(path: &Path) -> PathBuf {
+    path.parent().map(Path::to_path_buf).unwrap_or_default()
+}
+
+/// Runs scenes on all cores (one App per worker), with a progress bar per long run; the results
+/// come back in the order of `paths`.
+pub(super) fn run_all(
+    paths: &[PathBuf],
+    scenes: Vec<Scene>,
+    quiet: bool,
+) -> Vec<anyhow::Result<RunResult>> {
+    use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use rayon::prelude::*;
+    let multi = MultiProgress::with_draw_target(if quiet {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    });
+    let style = ProgressStyle::with_template("{prefix:>24} [{bar:30}] {percent:>3}% {elapsed}")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    scenes
+        .into_par_iter()
+        .zip(paths.par_iter())
+        .map(|(scene, path)| {
+            let long = scene.duration_s + scene.maneuver.launch_s > 1.0;
+            let bar = if long {
+                multi.add(ProgressBar::new(1000))
+            } else {
+                ProgressBar::hidden()
+            };
+            bar.set_style(style.clone());
+            bar.set_prefix(scene.name.clone());
+            let r = crate::sim::runner::run_scene(&scene, &scene_dir(path), |f| {
+                bar.set_position((f * 1000.0) as u64)
+            });
+            bar.finish_and_clear();
+            r
+        })
+        .collect()
+}
