@@ -7,11 +7,14 @@ use plotters::prelude::*;
 
 /// One line on a panel.
 pub struct Series {
+    /// Legend label.
     pub name: String,
+    /// (x, y) points in the panel's axis units, drawn in order; non-finite points are skipped.
     pub points: Vec<(f64, f64)>,
 }
 
 impl Series {
+    /// A line labelled `name` through `points`.
     pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self {
             name: name.into(),
@@ -22,15 +25,20 @@ impl Series {
 
 /// One chart: title, axis labels and its lines.
 pub struct Panel {
+    /// Caption above the chart.
     pub title: String,
+    /// Horizontal axis label (name and unit).
     pub x_label: String,
+    /// Vertical axis label (name and unit).
     pub y_label: String,
+    /// The lines, coloured in order from a fixed palette.
     pub series: Vec<Series>,
     /// Same scale on both axes (trajectories).
     pub equal_axes: bool,
 }
 
 impl Panel {
+    /// A panel with independently scaled axes.
     pub fn new(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Self {
         Self {
             title: title.to_string(),
@@ -41,6 +49,7 @@ impl Panel {
         }
     }
 
+    /// The same panel with the same scale on both axes (for trajectories).
     pub fn equal_axes(mut self) -> Self {
         self.equal_axes = true;
         self

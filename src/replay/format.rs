@@ -27,11 +27,15 @@ use crate::scene::Scene;
 use crate::sim::RunCause;
 use crate::vehicle::DriveCommand;
 
+/// The first 8 bytes of every replay file.
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
+/// The last 8 bytes of every complete replay file (after the CRC-32).
 pub const END: &[u8; 8] = b"TVDSIMEN";
+/// The format version this build writes; it reads versions 1 to this one.
 pub const FORMAT_VERSION: u32 = 2;
 const COMMAND_BYTES: usize = 8 + 4 * 8 + 1 + 8;
 const SAMPLE_BYTES: usize = 8 + SAMPLE_FIELDS * 8;
+/// Number of `f64` values in each verification sample (see [`SAMPLE_NAMES`]).
 pub const SAMPLE_FIELDS: usize = 12;
 /// Names of the sampled quantities, for divergence reports.
 pub const SAMPLE_NAMES: [&str; SAMPLE_FIELDS] = [
@@ -52,7 +56,9 @@ pub const SAMPLE_NAMES: [&str; SAMPLE_FIELDS] = [
 /// One verification sample: the state after tick `tick`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleRecord {
+    /// Physics tick the sample was taken after.
     pub tick: u64,
+    /// The sampled quantities, in the order and units of [`SAMPLE_NAMES`].
     pub values: [f64; SAMPLE_FIELDS],
 }
 
@@ -61,6 +67,7 @@ pub struct SampleRecord {
 pub struct SegmentHeader {
     /// The scene exactly as it was when the segment started (UI edits included).
     pub scene: Scene,
+    /// What started the segment's run (start, reset, settings change, scene load).
     pub cause: RunCause,
     /// Where playback of this segment starts (a recording begun mid-drive keeps the drive from
     /// its start, since re-simulation needs it, and marks where the user pressed record).
@@ -72,17 +79,22 @@ pub struct SegmentHeader {
 /// One fresh run of a scene within a replay.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
+    /// The segment's scene, cause and tick range, as stored in the JSON header.
     pub header: SegmentHeader,
     /// (tick from which it holds, command), in tick order.
     pub commands: Vec<(u64, DriveCommand)>,
+    /// Verification samples, one every `sample_every_ticks` ticks, in tick order.
     pub samples: Vec<SampleRecord>,
 }
 
 /// A whole replay in memory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
+    /// Version of the tvdsim that recorded it (its `CARGO_PKG_VERSION`).
     pub tool_version: String,
+    /// Interval between verification samples, in physics ticks.
     pub sample_every_ticks: u64,
+    /// The drive's runs, in the order they were driven.
     pub segments: Vec<Segment>,
 }
 
@@ -103,8 +115,11 @@ struct HeaderV1 {
 /// What is wrong with a replay file, and where.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplayError {
+    /// The file read or written.
     pub path: PathBuf,
+    /// Byte offset in the file where the problem was found (0 for file-system errors).
     pub offset: usize,
+    /// The problem in words.
     pub what: String,
 }
 
@@ -123,6 +138,7 @@ impl fmt::Display for ReplayError {
 impl std::error::Error for ReplayError {}
 
 impl Replay {
+    /// The whole file in the version-[`FORMAT_VERSION`] format, checksum and end marker included.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut b = Vec::new();
         b.extend_from_slice(MAGIC);
@@ -158,6 +174,7 @@ impl Replay {
         })
     }
 
+    /// Reads and checks a replay file; see [`Self::from_bytes`].
     pub fn read(path: &Path) -> Result<Self, ReplayError> {
         let bytes = std::fs::read(path).map_err(|e| ReplayError {
             path: path.to_path_buf(),
@@ -167,6 +184,9 @@ impl Replay {
         Self::from_bytes(&bytes, path)
     }
 
+    /// Parses a whole replay file (version 1 or 2); `path` is only named in errors. Any flaw
+    /// (wrong magic, newer version, truncation, bad checksum, trailing bytes) is an error with its
+    /// byte offset.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ReplayError> {
         let mut r = Reader {
             bytes,

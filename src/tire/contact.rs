@@ -61,10 +61,12 @@ pub struct ContactForces {
 /// A Magic Formula 5.2 tyre with transient slip.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct TireModel {
+    /// The MF 5.2 coefficients (the contents of a .tir property file).
     pub coefficients: MfCoefficients,
 }
 
 impl TireModel {
+    /// A tyre with these coefficients.
     pub fn new(coefficients: MfCoefficients) -> Self {
         Self { coefficients }
     }
@@ -98,7 +100,7 @@ impl TireModel {
     }
 
     /// MF 5.2 relaxation lengths `(sigma_kappa_m, sigma_alpha_m)`, floored at
-    /// [`slip::MIN_RELAXATION_LENGTH_M`].
+    /// `slip::MIN_RELAXATION_LENGTH_M`.
     pub fn relaxation_lengths_m(&self, fz_n: f64) -> (f64, f64) {
         slip::relaxation_lengths_m(&self.coefficients, fz_n)
     }

@@ -150,9 +150,13 @@ pub fn low_speed_weight(vx_mps: f64) -> f64 {
 /// Kinematic inputs of one slip step (contact-point velocity in the wheel frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SlipKinematics {
+    /// Contact-point velocity along the wheel heading, m/s.
     pub vx_mps: f64,
+    /// Contact-point velocity to the wheel's left, m/s.
     pub vy_mps: f64,
+    /// Wheel spin, rad/s, positive when rolling forward.
     pub omega_radps: f64,
+    /// Effective rolling radius Re, m.
     pub effective_radius_m: f64,
 }
 

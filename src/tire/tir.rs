@@ -20,41 +20,72 @@ use super::coefficients::MfCoefficients;
 /// A property file that cannot be used. Messages read `path:line: key KEY: ...`.
 #[derive(Debug, thiserror::Error)]
 pub enum TirError {
+    /// The file could not be read.
     #[error("{path}: cannot read the file: {source}")]
     Io {
+        /// The file's path as shown in messages.
         path: String,
+        /// The underlying I/O error.
         #[source]
         source: std::io::Error,
     },
+    /// A required key (see the module docs) is absent.
     #[error("{path}: missing required key {key}")]
-    MissingKey { path: String, key: String },
+    MissingKey {
+        /// The file's path as shown in messages.
+        path: String,
+        /// The missing key, upper case.
+        key: String,
+    },
+    /// A value does not parse as a number.
     #[error("{path}:{line}: key {key}: expected a number, found '{found}'")]
     NotANumber {
+        /// The file's path as shown in messages.
         path: String,
+        /// 1-based line number of the key.
         line: usize,
+        /// The key, upper case.
         key: String,
+        /// The value text as written (comment stripped).
         found: String,
     },
+    /// A value parses but is infinite or NaN.
     #[error("{path}:{line}: key {key}: expected a finite number, found '{found}'")]
     NotFinite {
+        /// The file's path as shown in messages.
         path: String,
+        /// 1-based line number of the key.
         line: usize,
+        /// The key, upper case.
         key: String,
+        /// The value text as written (comment stripped).
         found: String,
     },
+    /// A value the model divides by breaks its constraint (`FNOMIN`, `UNLOADED_RADIUS`, `LFZO`
+    /// must be > 0; `PKY2`, `PTY2` must not be 0).
     #[error("{path}:{line}: key {key}: {requirement}, found {value}")]
     InvalidValue {
+        /// The file's path as shown in messages.
         path: String,
+        /// 1-based line number of the key.
         line: usize,
+        /// The key, upper case.
         key: String,
+        /// The value found.
         value: f64,
+        /// The constraint in words, e.g. "must be > 0".
         requirement: &'static str,
     },
+    /// A key the model uses appears twice (which one was meant is unknowable).
     #[error("{path}:{line}: key {key} is defined again (first on line {first_line})")]
     DuplicateKey {
+        /// The file's path as shown in messages.
         path: String,
+        /// 1-based line number of the second definition.
         line: usize,
+        /// The key, upper case.
         key: String,
+        /// 1-based line number of the first definition.
         first_line: usize,
     },
 }

@@ -4,17 +4,20 @@
 
 use super::params::VehicleParams;
 
+/// Standard gravity used for the static loads (m/s^2).
 pub const GRAVITY_MPS2: f64 = 9.81;
 
 /// The four corners, in the order front-left, front-right, rear-left (W1), rear-right (W2).
 pub const CORNER_NAMES: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
+/// One wheel corner of the body: where its suspension is mounted and what it carries at rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corner {
     /// Suspension hardpoint in the body frame (m): the spring's top, directly above the wheel centre.
     pub hardpoint_m: [f64; 3],
     /// Static vertical load on this corner at rest (N).
     pub static_load_n: f64,
+    /// True for a front (steered) corner, false for a rear (driven) one.
     pub is_front: bool,
     /// +1 for the left side, -1 for the right side.
     pub side: f64,

@@ -26,7 +26,9 @@ pub struct VehicleParams {
     pub rolling_resistance: f64,
     /// Paper: Cd = 0.3, rho = 1.204 kg/m^3, A = 1.5 m^2.
     pub drag_coefficient: f64,
+    /// Air density (paper: 1.204 kg/m^3).
     pub air_density_kgpm3: f64,
+    /// Frontal area for aerodynamic drag (paper: 1.5 m^2).
     pub frontal_area_m2: f64,
     /// Distance of the centre of gravity behind the front axle (choice, calibrated: see README).
     pub cg_to_front_axle_m: f64,
@@ -36,7 +38,9 @@ pub struct VehicleParams {
     /// roll k = 0.61 m, pitch k = 1.19 m, yaw k = 1.26 m, i.e. about 0.34 track, 0.46 and 0.48
     /// wheelbase; I = m k^2).
     pub roll_inertia_kgm2: f64,
+    /// Body pitch inertia about the CG (choice: 1700 kg m^2, pitch k = 1.19 m; see `roll_inertia_kgm2`).
     pub pitch_inertia_kgm2: f64,
+    /// Body yaw inertia about the CG (choice: 1900 kg m^2, yaw k = 1.26 m; see `roll_inertia_kgm2`).
     pub yaw_inertia_kgm2: f64,
     /// Suspension (same at every corner; choice: 30 kN/m and 3 kN s/m give ride frequencies of
     /// 1.4 Hz front and 1.8 Hz rear with the default CG, damping ratio about 0.5).
@@ -47,10 +51,14 @@ pub struct VehicleParams {
     pub max_drive_torque_nm: f64,
 }
 
+/// One corner's suspension: a linear spring and damper acting vertically between the body
+/// hardpoint and the wheel centre (the same at all four corners; not given by the paper).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SuspensionParams {
+    /// Spring rate (choice: 30 kN/m).
     pub spring_npm: f64,
+    /// Damper rate (choice: 3 kN s/m, damping ratio about 0.5).
     pub damper_nspm: f64,
     /// Spring length at which it carries no load (from the hardpoint down to the wheel centre).
     pub free_length_m: f64,

@@ -11,6 +11,7 @@ use super::car::Car;
 #[derive(Component)]
 pub struct TestPad;
 
+/// Spawns the test pad (a fixed ground half-space through the origin, normal +y) and returns it.
 pub fn spawn_pad(commands: &mut Commands) -> Entity {
     commands
         .spawn((
@@ -23,8 +24,9 @@ pub fn spawn_pad(commands: &mut Commands) -> Entity {
         .id()
 }
 
-/// Body shell dimensions (m, body frame: length, height, width) and its centre relative to the CG.
+/// Half extents of the body shell box (m, Bevy body axes: half length, half height, half width).
 pub const BODY_HALF_EXTENTS: Vec3 = Vec3::new(2.25, 0.55, 0.85);
+/// Offset of the body shell's centre from the CG (m, Bevy body axes: x forward, y up, z right).
 pub const BODY_CENTRE_FROM_CG: Vec3 = Vec3::new(-0.15, 0.2, 0.0);
 
 /// Spawns the car at rest at the origin, its CG at the design height, facing +x.
