@@ -1,8 +1,6 @@
 //! One car at the default step, headless: the time to simulate 100 ms (one runner update, 20 ticks
 //! of 5 ms). The real-time factor is 0.1 s divided by the measured time.
 
-use std::path::Path;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use tvdsim::scene::schema::{Scene, Schedule};
 use tvdsim::sim::runner::{build_car, headless_app};
@@ -15,7 +13,7 @@ fn bench_vehicle(c: &mut Criterion) {
     };
     scene.maneuver.steer_deg = Schedule::constant(3.0);
     scene.maneuver.actuator1_n = Schedule::constant(3600.0);
-    let car = build_car(&scene, Path::new(".")).unwrap();
+    let car = build_car(&scene).unwrap();
     let mut app = headless_app(&scene, car);
     // through the launch, so the bench measures cruising at 60 km/h on a circle with a slipping brake
     for _ in 0..80 {

@@ -114,13 +114,8 @@ fn load_scenes(paths: &[std::path::PathBuf]) -> Result<Vec<crate::scene::Scene>,
         .collect()
 }
 
-fn scene_dir(path: &Path) -> std::path::PathBuf {
-    path.parent().map(Path::to_path_buf).unwrap_or_default()
-}
-
 /// Runs scenes on all cores (one App per worker), with a progress bar per long run.
 fn run_all(
-    paths: &[std::path::PathBuf],
     scenes: Vec<crate::scene::Scene>,
     quiet: bool,
 ) -> Vec<anyhow::Result<crate::sim::runner::RunResult>> {
@@ -136,8 +131,7 @@ fn run_all(
         .progress_chars("=> ");
     scenes
         .into_par_iter()
-        .zip(paths.par_iter())
-        .map(|(scene, path)| {
+        .map(|scene| {
             let long = scene.duration_s + scene.maneuver.launch_s > 1.0;
             let bar = if long {
                 multi.add(ProgressBar::new(1000))
@@ -146,9 +140,8 @@ fn run_all(
             };
             bar.set_style(style.clone());
             bar.set_prefix(scene.name.clone());
-            let r = crate::sim::runner::run_scene(&scene, &scene_dir(path), |f| {
-                bar.set_position((f * 1000.0) as u64)
-            });
+            let r =
+                crate::sim::runner::run_scene(&scene, |f| bar.set_position((f * 1000.0) as u64));
             bar.finish_and_clear();
             r
         })
@@ -163,7 +156,7 @@ pub fn run(
     quiet: bool,
 ) -> Result<(), Exit> {
     let scenes = load_scenes(paths)?;
-    let results = run_all(paths, scenes, quiet || json);
+    let results = run_all(scenes, quiet || json);
     let mut failed = None;
     for (path, r) in paths.iter().zip(results) {
         let r = match r {
@@ -258,7 +251,7 @@ pub fn check(paths: &[std::path::PathBuf], junit: Option<&Path>, quiet: bool) ->
     use crate::scene::expect;
     use crate::scene::junit::{SuiteCase, junit_xml};
     let scenes = load_scenes(paths)?;
-    let results = run_all(paths, scenes, quiet);
+    let results = run_all(scenes, quiet);
     let mut cases = Vec::new();
     let mut all_ok = true;
     for (path, r) in paths.iter().zip(results) {
@@ -326,19 +319,15 @@ pub fn drive(
         )));
     }
     check_window_args(after_s)?;
-    let (scene, dir) = match scene {
-        Some(p) => (load_scenes(&[p.to_path_buf()])?.remove(0), scene_dir(p)),
-        None => (
-            crate::scene::Scene {
-                name: "test pad".to_string(),
-                duration_s: 3600.0,
-                ..Default::default()
-            },
-            PathBuf::from("."),
-        ),
+    let scene = match scene {
+        Some(p) => load_scenes(&[p.to_path_buf()])?.remove(0),
+        None => crate::scene::Scene {
+            name: "test pad".to_string(),
+            duration_s: 3600.0,
+            ..Default::default()
+        },
     };
-    let scene = scene.with_files_from(&dir);
-    let car = crate::sim::runner::build_car(&scene, &dir)?;
+    let car = crate::sim::runner::build_car(&scene)?;
     window_result(crate::gui::run_window(
         scene,
         car,
@@ -391,7 +380,7 @@ pub fn replay_window(
         )));
     }
     let first = &replay.segments[0].header.scene;
-    let car = crate::sim::runner::build_car(first, Path::new("."))?;
+    let car = crate::sim::runner::build_car(first)?;
     let scene = first.clone();
     window_result(crate::gui::run_window(
         scene,
@@ -431,7 +420,7 @@ pub fn record(
         )));
     }
     let scene = load_scenes(std::slice::from_ref(path))?.remove(0);
-    let (result, replay) = crate::replay::verify::record_scene(&scene, &scene_dir(path))?;
+    let (result, replay) = crate::replay::verify::record_scene(&scene)?;
     write_run_outputs(&result, out_dir)?;
     replay
         .write_new(file)

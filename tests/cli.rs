@@ -369,3 +369,47 @@ fn replay_usage_errors_and_an_existing_record_file_exit_2_and_keep_the_file() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("never overwritten"));
     assert_eq!(std::fs::read(&keep).unwrap(), b"mine");
 }
+
+/// Regression: a relative tire file was resolved against the scene's folder twice (once by
+/// `Scene::with_files_from`, again by `build_car`), so a scene given by a relative path that names a
+/// relative .tir looked for `dir/dir/x.tir`. Recording re-simulates through the same path.
+#[test]
+fn a_relative_tire_file_is_found_next_to_a_scene_given_by_a_relative_path() {
+    let work = tempfile::tempdir().unwrap();
+    let scenes = work.path().join("my_scenes");
+    std::fs::create_dir(&scenes).unwrap();
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/assets/tires/pac2002_205_60R15.tir"
+        ),
+        scenes.join("car.tir"),
+    )
+    .unwrap();
+    std::fs::write(
+        scenes.join("short.ron"),
+        "(duration_s: 0.2, maneuver: (launch_s: 0.1), tire: (file: \"car.tir\"))",
+    )
+    .unwrap();
+    for extra in [&[][..], &["--record", "short.tvdr"][..]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_tvdsim"))
+            .current_dir(work.path())
+            .args([
+                "run",
+                "my_scenes/short.ron",
+                "--quiet",
+                "--json",
+                "--out",
+                "out",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{extra:?}: stderr: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert!(work.path().join("short.tvdr").exists());
+}

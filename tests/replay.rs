@@ -29,15 +29,12 @@ fn small_scene() -> Scene {
 }
 
 fn small_replay_bytes() -> Vec<u8> {
-    record_scene(&small_scene(), Path::new("."))
-        .unwrap()
-        .1
-        .to_bytes()
+    record_scene(&small_scene()).unwrap().1.to_bytes()
 }
 
 #[test]
 fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
-    let (result, replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
+    let (result, replay) = record_scene(&small_scene()).unwrap();
     assert_eq!(replay.segments.len(), 1);
     let seg = &replay.segments[0];
     assert!(seg.commands.len() >= 3, "{:?}", seg.commands);
@@ -58,7 +55,7 @@ fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
 
 #[test]
 fn a_changed_physics_is_caught_with_time_quantity_and_size() {
-    let (_, mut replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
+    let (_, mut replay) = record_scene(&small_scene()).unwrap();
     let samples: Vec<_> = resimulate(&replay)
         .unwrap()
         .into_iter()
@@ -186,7 +183,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
 
     let mut first = small_scene();
     first.duration_s = 60.0;
-    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
+    let mut app = headless_app(&first, build_car(&first).unwrap());
     app.insert_resource(Recording::new(20));
     let drive = |app: &mut App, speed: f64, steer: f64, a1: f64, updates: usize| {
         app.insert_resource(CommandSource::Driver);
@@ -204,7 +201,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     drive(&mut app, 40.0, 3.0, 7200.0, 7);
     app.world_mut().write_message(Restart {
         settings: SimSettings::new(first.clone()),
-        car: build_car(&first, Path::new(".")).unwrap(),
+        car: build_car(&first).unwrap(),
         cause: RunCause::Reset,
     });
     app.update();
@@ -213,7 +210,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     second.driveline.kind = DrivelineKind::SpcTvd;
     app.world_mut().write_message(Restart {
         settings: SimSettings::new(second.clone()),
-        car: build_car(&second, Path::new(".")).unwrap(),
+        car: build_car(&second).unwrap(),
         cause: RunCause::Settings,
     });
     app.update();
@@ -271,7 +268,7 @@ fn a_ten_minute_drive_is_a_few_megabytes() {
 
     let mut s = small_scene();
     s.duration_s = 900.0;
-    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
+    let mut app = headless_app(&s, build_car(&s).unwrap());
     app.insert_resource(Recording::new(20))
         .insert_resource(CommandSource::Driver);
     // a new command every 100 ms update: steering weaving, an actuator switching every 5 s

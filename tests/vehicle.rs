@@ -1,13 +1,11 @@
 //! The car on the pad, headless, with real physics: each test asserts measured numbers.
 
-use std::path::Path;
-
 use tvdsim::driveline::DrivelineKind;
 use tvdsim::scene::schema::{Scene, Schedule};
 use tvdsim::sim::runner::{RunResult, run_scene};
 
 fn run(scene: Scene) -> RunResult {
-    run_scene(&scene, Path::new("."), |_| {}).expect("scene runs")
+    run_scene(&scene, |_| {}).expect("scene runs")
 }
 
 fn scene(kind: DrivelineKind) -> Scene {
@@ -189,9 +187,7 @@ fn a_scene_can_load_its_tire_from_a_tir_file() {
     assert_eq!(a.history, b.history);
     // a missing file is an error naming it, not a panic
     from_file.tire.file = Some("assets/tires/no_such.tir".into());
-    let e = run_scene(&from_file, Path::new("."), |_| {})
-        .err()
-        .expect("missing file");
+    let e = run_scene(&from_file, |_| {}).err().expect("missing file");
     assert!(format!("{e:#}").contains("no_such.tir"), "{e:#}");
 }
 
@@ -202,13 +198,13 @@ fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
     use tvdsim::vehicle::car::Car;
 
     let first = scene(DrivelineKind::OpenDiff);
-    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap());
+    let mut app = headless_app(&first, build_car(&first).unwrap());
     for _ in 0..30 {
         app.update();
     }
     let mut second = actuated(DrivelineKind::RavTvd, 1);
     second.duration_s = 2.0;
-    let car = build_car(&second, Path::new(".")).unwrap();
+    let car = build_car(&second).unwrap();
     app.world_mut().write_message(Restart {
         settings: SimSettings::new(second.clone()),
         car,
@@ -243,7 +239,7 @@ fn an_external_throttle_command_drives_the_powertrain_directly() {
     use tvdsim::vehicle::car::Car;
 
     let s = scene(DrivelineKind::OpenDiff);
-    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap());
+    let mut app = headless_app(&s, build_car(&s).unwrap());
     app.insert_resource(CommandSource::Driver);
     app.insert_resource(DriveCommand {
         throttle: Some(0.5),

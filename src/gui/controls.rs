@@ -20,7 +20,6 @@ use crate::sim::{Restart, RunCause, SimSettings};
 #[derive(Resource, Debug, Clone)]
 pub struct Editor {
     pub scene: Scene,
-    pub scene_dir: PathBuf,
     pub scene_path: String,
     pub message: String,
     pub browser: FileBrowser,
@@ -34,7 +33,6 @@ pub fn plugin(app: &mut App) {
 fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
     commands.insert_resource(Editor {
         scene: settings.scene.clone(),
-        scene_dir: PathBuf::from("."),
         scene_path: String::new(),
         message: String::new(),
         browser: FileBrowser::new(
@@ -54,13 +52,9 @@ fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunC
         editor.message = e.to_string();
         return;
     }
-    match build_car(&editor.scene, &editor.scene_dir) {
+    match build_car(&editor.scene) {
         Ok(car) => {
-            restarts.write(Restart::new(
-                editor.scene.with_files_from(&editor.scene_dir),
-                car,
-                cause,
-            ));
+            restarts.write(Restart::new(editor.scene.clone(), car, cause));
             editor.message = format!("restarted: {}", editor.scene.name);
         }
         Err(e) => editor.message = format!("{e:#}"),
@@ -210,7 +204,6 @@ fn load(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
     match crate::scene::load::load_scene(&path) {
         Ok(scene) => {
             editor.scene = scene;
-            editor.scene_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
             apply(editor, restarts, RunCause::Scene);
         }
         Err(e) => editor.message = e.to_string(),

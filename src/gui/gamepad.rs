@@ -141,7 +141,7 @@ mod tests {
     /// An app with bevy's input plugin, this mapping and one connected pad.
     fn app_with_a_pad() -> (App, Entity) {
         let scene = Scene::default();
-        let car = build_car(&scene, std::path::Path::new(".")).unwrap();
+        let car = build_car(&scene).unwrap();
         let mut app = App::new();
         app.add_plugins((MinimalPlugins, InputPlugin))
             .add_message::<Restart>()

@@ -201,14 +201,18 @@ fn start_segment(
     commands: &mut Commands,
 ) {
     let seg = &pb.replay.segments[k];
-    let car = match build_car(&seg.header.scene, std::path::Path::new(".")) {
+    let car = match build_car(&seg.header.scene) {
         Ok(car) => car,
         Err(e) => {
             pb.message = format!("segment {}: {e:#}", k + 1);
             return;
         }
     };
-    restarts.write(Restart::new(seg.header.scene.clone(), car, seg.header.cause));
+    restarts.write(Restart::new(
+        seg.header.scene.clone(),
+        car,
+        seg.header.cause,
+    ));
     let (feed, stop) = pb.feed(k);
     commands.insert_resource(feed);
     commands.insert_resource(stop);

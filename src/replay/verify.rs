@@ -1,8 +1,6 @@
 //! Recording a headless run, and re-simulating a replay to verify or export it: every segment of a
 //! replay is a fresh run, so each is re-simulated in a fresh headless app.
 
-use std::path::Path;
-
 use super::format::{Replay, SAMPLE_NAMES, SampleRecord, Segment};
 use super::record::{Recording, ReplayFeed};
 use crate::scene::schema::Scene;
@@ -19,12 +17,10 @@ pub fn sample_every_ticks(scene: &Scene) -> u64 {
 }
 
 /// Runs a scene headless and returns its result with the replay of it.
-pub fn record_scene(scene: &Scene, scene_dir: &Path) -> anyhow::Result<(RunResult, Replay)> {
-    let scene = &scene.with_files_from(scene_dir);
+pub fn record_scene(scene: &Scene) -> anyhow::Result<(RunResult, Replay)> {
     let every = sample_every_ticks(scene);
     let (result, mut app) = run_scene_with(
         scene,
-        scene_dir,
         |_| {},
         |app| {
             app.insert_resource(Recording::new(every));
@@ -45,7 +41,6 @@ pub fn resimulate_segment(
 ) -> anyhow::Result<(RunResult, Vec<SampleRecord>)> {
     let (result, mut app) = run_scene_with(
         &segment.header.scene,
-        Path::new("."),
         |_| {},
         |app| {
             app.insert_resource(CommandSource::Replay)

@@ -102,7 +102,8 @@ pub fn ron_options() -> Options {
     Options::default().with_default_extension(Extensions::IMPLICIT_SOME)
 }
 
-/// Reads, parses and validates a scene file.
+/// Reads, parses and validates a scene file; a relative tire file is resolved against the scene
+/// file's folder.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         path: path.to_path_buf(),
@@ -112,7 +113,23 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         message: format!("cannot read the scene file: {e}"),
         allowed: String::new(),
     })?;
-    parse_scene(&text, path)
+    let scene = parse_scene(&text, path)?;
+    Ok(with_files_from(
+        scene,
+        path.parent().unwrap_or(Path::new("")),
+    ))
+}
+
+/// The scene with its file references (the tire file) resolved against `dir`, the scene file's
+/// folder, once and here only: the scene then means the same from any working directory, and a
+/// replay that embeds it re-simulates the same run.
+fn with_files_from(mut scene: Scene, dir: &Path) -> Scene {
+    if let Some(f) = &scene.tire.file
+        && Path::new(f).is_relative()
+    {
+        scene.tire.file = Some(dir.join(f).display().to_string());
+    }
+    scene
 }
 
 /// Parses and validates scene text; `path` is used for error messages and the default name (the

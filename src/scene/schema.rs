@@ -25,20 +25,6 @@ pub struct Scene {
     pub expect: Expectations,
 }
 
-impl Scene {
-    /// The scene with file references (the tire file) taken relative to `dir`, so it means the
-    /// same from any working directory: a replay keeps the scene and re-simulates it elsewhere.
-    pub fn with_files_from(&self, dir: &std::path::Path) -> Scene {
-        let mut s = self.clone();
-        if let Some(f) = &s.tire.file
-            && std::path::Path::new(f).is_relative()
-        {
-            s.tire.file = Some(dir.join(f).display().to_string());
-        }
-        s
-    }
-}
-
 impl Default for Scene {
     fn default() -> Self {
         Self {

@@ -1,7 +1,6 @@
 //! The headless runner: one Bevy App with MinimalPlugins (no window, no GPU) per scene, stepped as
 //! fast as the machine allows; scenes run in parallel, one App per worker thread.
 
-use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use bevy::app::ScheduleRunnerPlugin;
@@ -29,14 +28,12 @@ pub struct RunResult {
 /// overhead out of the physics cost, and stays under `Time<Virtual>`'s 250 ms clamp.
 const CHUNK: Duration = Duration::from_millis(100);
 
-/// Resolves the scene's tire (built-in set or a .tir file relative to the scene) and builds the car.
-pub fn build_car(scene: &Scene, scene_dir: &Path) -> anyhow::Result<Car> {
+/// Builds the car of a scene: its tire (the built-in set, or the .tir file, already resolved by
+/// [`crate::scene::load_scene`] against the scene file's folder), vehicle and driveline.
+pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
     let mut tire = match &scene.tire.file {
         None => TireModel::default(),
-        Some(f) => {
-            let path: PathBuf = scene_dir.join(f);
-            TireModel::from_tir_file(&path)?
-        }
+        Some(f) => TireModel::from_tir_file(std::path::Path::new(f))?,
     };
     tire.coefficients.lky *= scene.tire.cornering_stiffness_scale;
     Ok(Car::new(
@@ -70,23 +67,18 @@ pub fn headless_app(scene: &Scene, car: Car) -> App {
 }
 
 /// Runs a scene to its end. `progress` is called with the fraction done after every update.
-pub fn run_scene(
-    scene: &Scene,
-    scene_dir: &Path,
-    progress: impl FnMut(f64),
-) -> anyhow::Result<RunResult> {
-    run_scene_with(scene, scene_dir, progress, |_| {}).map(|(r, _)| r)
+pub fn run_scene(scene: &Scene, progress: impl FnMut(f64)) -> anyhow::Result<RunResult> {
+    run_scene_with(scene, progress, |_| {}).map(|(r, _)| r)
 }
 
 /// Like [`run_scene`], with `setup` adding resources to the app first (a recorder, a replay feed),
 /// and the finished app returned so they can be read back.
 pub fn run_scene_with(
     scene: &Scene,
-    scene_dir: &Path,
     mut progress: impl FnMut(f64),
     setup: impl FnOnce(&mut App),
 ) -> anyhow::Result<(RunResult, App)> {
-    let car = build_car(scene, scene_dir)?;
+    let car = build_car(scene)?;
     let actuator_names = std::array::from_fn(|a| {
         car.driveline
             .actuators

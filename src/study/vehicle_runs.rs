@@ -1,8 +1,6 @@
 //! Shared pieces of the paper's vehicle studies: scenes built from the paper's defaults, parallel
 //! runs (one App per worker thread) and trajectory series for the plots.
 
-use std::path::Path;
-
 use rayon::prelude::*;
 
 use crate::driveline::DrivelineKind;
@@ -68,7 +66,7 @@ pub fn run_plan<P: Send>(
 ) -> anyhow::Result<Vec<(P, RunResult)>> {
     plan.into_par_iter()
         .map(|p| {
-            let r = run_scene(&scene_of(&p), Path::new("."), |_| {})?;
+            let r = run_scene(&scene_of(&p), |_| {})?;
             Ok((p, r))
         })
         .collect()
