@@ -110,7 +110,7 @@ pub fn paper(studies: &[String], list: bool, json: bool, out_dir: &Path) -> Resu
 fn load_scenes(paths: &[std::path::PathBuf]) -> Result<Vec<crate::scene::Scene>, Exit> {
     paths
         .iter()
-        .map(|p| crate::scene::load::load_scene(p).map_err(|e| Exit::Usage(e.to_string())))
+        .map(|p| crate::scene::load_scene(p).map_err(|e| Exit::Usage(e.to_string())))
         .collect()
 }
 

@@ -48,7 +48,7 @@ fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
 
 /// Builds the car for the edited scene and restarts, or says why it cannot.
 fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunCause) {
-    if let Err(e) = crate::scene::load::validate_scene(&editor.scene) {
+    if let Err(e) = crate::scene::validate_scene(&editor.scene) {
         editor.message = e.to_string();
         return;
     }
@@ -201,7 +201,7 @@ fn control_panel(
 /// Loads the scene file named in the editor and restarts on it, or says what is wrong with it.
 fn load(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
     let path = Path::new(&editor.scene_path).to_path_buf();
-    match crate::scene::load::load_scene(&path) {
+    match crate::scene::load_scene(&path) {
         Ok(scene) => {
             editor.scene = scene;
             apply(editor, restarts, RunCause::Scene);

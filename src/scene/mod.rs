@@ -1,10 +1,23 @@
 //! Scene files (`scenes/*.ron`): the schema, loading with exact error positions, checking a run's
 //! summary against the scene's expectations, and the JUnit report of `tvdsim check`.
+//!
+//! The reader is split by concern: [`load`](load_scene) is the API, `validate` the semantic
+//! ranges, `finite` the walk that finds non-finite numbers, `positions` the light RON lexer that
+//! places every error at its file:line:col and field, `hints` what a field allows.
 
 pub mod expect;
+mod finite;
+mod hints;
 pub mod junit;
-pub mod load;
+mod load;
+mod positions;
 pub mod schema;
+mod validate;
 
-pub use load::{SceneError, load_scene, parse_scene};
+#[cfg(test)]
+mod tests;
+
+pub use hints::{driveline_kinds, outcomes};
+pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
 pub use schema::Scene;
+pub use validate::{FieldError, validate_scene};

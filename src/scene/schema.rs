@@ -197,6 +197,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// The name a scene writes (the serde name).
     pub fn label(self) -> &'static str {
         match self {
             Outcome::Straight => "straight",

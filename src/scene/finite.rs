@@ -1,0 +1,338 @@
+//! Every number finite: a serde Serializer that walks the whole scene and stops at the first
+//! non-finite number with its dotted field path, so fields added to the schema later are covered.
+
+use std::fmt;
+
+use serde::Serialize;
+use serde::ser;
+
+use super::load::FILE_FIELD;
+use super::schema::Scene;
+use super::validate::FieldError;
+
+/// The first non-finite number in the scene, if any.
+pub(super) fn check_finite(s: &Scene) -> Result<(), FieldError> {
+    let mut walker = FiniteWalker { parts: Vec::new() };
+    match s.serialize(&mut walker) {
+        Ok(()) => Ok(()),
+        Err(Stop(Some(e))) => Err(e),
+        // The walker only stops for a non-finite number; anything else is not a finiteness problem.
+        Err(Stop(None)) => Ok(()),
+    }
+}
+
+enum Part {
+    Field(&'static str),
+    /// Index of the element being serialized (`usize::MAX` before the first).
+    Index(usize),
+}
+
+struct FiniteWalker {
+    parts: Vec<Part>,
+}
+
+impl FiniteWalker {
+    fn number(&self, v: f64) -> Result<(), Stop> {
+        if v.is_finite() {
+            return Ok(());
+        }
+        // The field path is the dotted struct fields; the element indices after the last field
+        // go into the message.
+        let last_field = self
+            .parts
+            .iter()
+            .rposition(|p| matches!(p, Part::Field(_)))
+            .map_or(0, |i| i + 1);
+        let field = self.parts[..last_field]
+            .iter()
+            .filter_map(|p| match p {
+                Part::Field(f) => Some(*f),
+                Part::Index(_) => None,
+            })
+            .collect::<Vec<_>>()
+            .join(".");
+        let mut at = String::new();
+        for p in &self.parts[last_field..] {
+            if let Part::Index(k) = p {
+                if at.is_empty() {
+                    at.push_str(&format!("[{k}]"));
+                } else {
+                    at.push_str(&format!(".{k}"));
+                }
+            }
+        }
+        let message = if at.is_empty() {
+            format!("{v} is not a finite number")
+        } else {
+            format!("element {at} = {v} is not a finite number")
+        };
+        Err(Stop(Some(FieldError::new(
+            if field.is_empty() { FILE_FIELD } else { &field },
+            message,
+            "a finite number",
+        ))))
+    }
+
+    fn begin_elements(&mut self) {
+        self.parts.push(Part::Index(usize::MAX));
+    }
+
+    fn next_element(&mut self) {
+        if let Some(Part::Index(k)) = self.parts.last_mut() {
+            *k = k.wrapping_add(1);
+        }
+    }
+
+    fn end_elements(&mut self) {
+        self.parts.pop();
+    }
+
+    fn field<T: ?Sized + Serialize>(&mut self, key: &'static str, value: &T) -> Result<(), Stop> {
+        self.parts.push(Part::Field(key));
+        let r = value.serialize(&mut *self);
+        self.parts.pop();
+        r
+    }
+}
+
+#[derive(Debug)]
+struct Stop(Option<FieldError>);
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.0 {
+            Some(e) => e.fmt(f),
+            None => f.write_str("stopped"),
+        }
+    }
+}
+
+impl std::error::Error for Stop {}
+
+impl ser::Error for Stop {
+    fn custom<T: fmt::Display>(_msg: T) -> Self {
+        Stop(None)
+    }
+}
+
+impl ser::Serializer for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    type SerializeSeq = Self;
+    type SerializeTuple = Self;
+    type SerializeTupleStruct = Self;
+    type SerializeTupleVariant = Self;
+    type SerializeMap = Self;
+    type SerializeStruct = Self;
+    type SerializeStructVariant = Self;
+
+    fn serialize_bool(self, _: bool) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_i8(self, _: i8) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_i16(self, _: i16) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_i32(self, _: i32) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_i64(self, _: i64) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_u8(self, _: u8) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_u16(self, _: u16) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_u32(self, _: u32) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_u64(self, _: u64) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_f32(self, v: f32) -> Result<(), Stop> {
+        self.number(f64::from(v))
+    }
+    fn serialize_f64(self, v: f64) -> Result<(), Stop> {
+        self.number(v)
+    }
+    fn serialize_char(self, _: char) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_str(self, _: &str) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_bytes(self, _: &[u8]) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_none(self) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_some<T: ?Sized + Serialize>(self, value: &T) -> Result<(), Stop> {
+        value.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_newtype_struct<T: ?Sized + Serialize>(
+        self,
+        _: &'static str,
+        value: &T,
+    ) -> Result<(), Stop> {
+        value.serialize(self)
+    }
+    fn serialize_newtype_variant<T: ?Sized + Serialize>(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        value: &T,
+    ) -> Result<(), Stop> {
+        value.serialize(self)
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Self, Stop> {
+        self.begin_elements();
+        Ok(self)
+    }
+    fn serialize_tuple(self, _: usize) -> Result<Self, Stop> {
+        self.begin_elements();
+        Ok(self)
+    }
+    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self, Stop> {
+        self.begin_elements();
+        Ok(self)
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self, Stop> {
+        self.begin_elements();
+        Ok(self)
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Self, Stop> {
+        self.begin_elements();
+        Ok(self)
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Stop> {
+        Ok(self)
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self, Stop> {
+        Ok(self)
+    }
+}
+
+impl ser::SerializeSeq for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+        self.next_element();
+        value.serialize(&mut **self)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.end_elements();
+        Ok(())
+    }
+}
+
+impl ser::SerializeTuple for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+        self.next_element();
+        value.serialize(&mut **self)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.end_elements();
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleStruct for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+        self.next_element();
+        value.serialize(&mut **self)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.end_elements();
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleVariant for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+        self.next_element();
+        value.serialize(&mut **self)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.end_elements();
+        Ok(())
+    }
+}
+
+impl ser::SerializeMap for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_key<T: ?Sized + Serialize>(&mut self, _key: &T) -> Result<(), Stop> {
+        self.next_element();
+        Ok(())
+    }
+    fn serialize_value<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+        value.serialize(&mut **self)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.end_elements();
+        Ok(())
+    }
+}
+
+impl ser::SerializeStruct for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Stop> {
+        self.field(key, value)
+    }
+    fn end(self) -> Result<(), Stop> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeStructVariant for &mut FiniteWalker {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Stop> {
+        self.field(key, value)
+    }
+    fn end(self) -> Result<(), Stop> {
+        Ok(())
+    }
+}

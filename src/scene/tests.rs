@@ -1,0 +1,574 @@
+//! The scene reader's tests: loading, positions of every kind of error, the allowed values, the
+//! old driveline form, and fuzzing that nothing panics.
+
+use std::path::Path;
+
+use super::hints::{driveline_kinds, outcomes};
+use super::load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
+use super::positions::Lexed;
+use super::schema::Scene;
+use super::validate::FieldError;
+use crate::driveline::DrivelineKind;
+use crate::scene::schema::{Interpolation, Outcome};
+use proptest::prelude::*;
+
+const FULL: &str = r#"// A full scene: every section written out.
+Scene(
+name: "full",
+description: "every field",
+vehicle: (
+    mass_kg: 1250.0,
+    wheelbase_m: 2.6,
+    track_m: 1.8,
+    wheel_radius_m: 0.31,
+    wheel_inertia_kgm2: 0.3381,
+    powertrain_inertia_kgm2: 1.0,
+    final_drive_ratio: 3.9,
+    rolling_resistance: 0.01,
+    drag_coefficient: 0.3,
+    air_density_kgpm3: 1.204,
+    frontal_area_m2: 1.5,
+    cg_to_front_axle_m: 1.2,
+    cg_height_m: 0.55,
+    roll_inertia_kgm2: 450.0,
+    pitch_inertia_kgm2: 1700.0,
+    yaw_inertia_kgm2: 1900.0,
+    suspension: (
+        spring_npm: 30000.0,
+        damper_nspm: 3000.0,
+        free_length_m: 0.45,
+        travel_m: 0.25,
+    ),
+    speed_gain_nm_per_mps: 300.0,
+    max_drive_torque_nm: 350.0,
+),
+driveline: (
+    kind: SPC-TVD,
+    params: (
+        input_inertia_kgm2: 0.18,
+        rav: (i_sl: 1.5, i_ss: 2.0),
+        rav_config: 2,
+        actuator: (mu_kinetic: 0.1, mu_static: 0.12, effective_radius_m: 0.08, friction_faces: 4),
+    ),
+),
+tire: (file: "tires/car.tir"),
+maneuver: (
+    launch_s: 6.0,
+    target_speed_kmh: (initial: 60.0),
+    steer_deg: (initial: 0.0, points: [(1.0, 5.0), (3.0, 5.0)], interpolation: Linear),
+    actuator1_n: (initial: 0.0, points: [(1.0, 7200.0), (2.0, 0.0)]),
+    actuator2_n: (initial: 0.0),
+),
+duration_s: 10.0,
+step_s: 0.001,
+stop_after_turn_deg: 360.0,
+output: (y_at_s: [5.0, 10.0], sample_every_s: 0.01, steady_from_s: 5.0),
+expect: (
+    y_at: [(5.0, 1.9, 2.1)],
+    radius_m: (30.0, 40.0),
+    outcome: circle,
+    max_lateral_accel_mps2: 9.0,
+    final_speed_kmh: (58.0, 62.0),
+),
+)
+"#;
+
+fn parse(text: &str) -> Result<Scene, SceneError> {
+    parse_scene(text, Path::new("scenes/x.ron"))
+}
+
+fn err(text: &str) -> SceneError {
+    match parse(text) {
+        Ok(s) => panic!("expected an error, got {s:?}"),
+        Err(e) => e,
+    }
+}
+
+#[track_caller]
+fn assert_at(e: &SceneError, line: usize, column: usize, field: &str) {
+    assert_eq!(
+        (e.line, e.column, e.field.as_str()),
+        (line, column, field),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .starts_with(&format!("scenes/x.ron:{line}:{column}: field {field}: "))
+    );
+}
+
+#[test]
+fn full_scene_loads_and_round_trips() {
+    let s = parse(FULL).unwrap();
+    assert_eq!(s.name, "full");
+    assert_eq!(s.vehicle.mass_kg, 1250.0);
+    assert_eq!(s.driveline.kind, DrivelineKind::SpcTvd);
+    assert_eq!(s.driveline.params.actuator.friction_faces, 4);
+    assert_eq!(s.tire.file.as_deref(), Some("tires/car.tir"));
+    assert_eq!(s.maneuver.steer_deg.points, vec![(1.0, 5.0), (3.0, 5.0)]);
+    assert_eq!(s.maneuver.steer_deg.interpolation, Interpolation::Linear);
+    assert_eq!(s.stop_after_turn_deg, Some(360.0));
+    assert_eq!(s.output.steady_from_s, Some(5.0));
+    assert_eq!(s.expect.radius_m, Some((30.0, 40.0)));
+    assert_eq!(s.expect.outcome, Some(Outcome::Circle));
+    assert_eq!(s.expect.final_speed_kmh, Some((58.0, 62.0)));
+
+    // Written back by RON (with and without the implicit-Some extension) and read again.
+    let pretty = ron::ser::PrettyConfig::default();
+    let text = ron_options().to_string_pretty(&s, pretty.clone()).unwrap();
+    assert_eq!(parse(&text).unwrap(), s, "{text}");
+    let text = ron::ser::to_string_pretty(&s, pretty).unwrap();
+    assert!(text.contains("r#SPC-TVD"), "{text}");
+    assert!(text.contains("Some("), "{text}");
+    assert_eq!(parse(&text).unwrap(), s, "{text}");
+}
+
+#[test]
+fn every_kind_reads_bare_and_raw() {
+    for kind in DrivelineKind::ALL {
+        for text in [
+            format!("(driveline: (kind: {}))", kind.code()),
+            format!("(driveline: (kind: r#{}))", kind.code()),
+        ] {
+            assert_eq!(parse(&text).unwrap().driveline.kind, kind, "{text}");
+        }
+    }
+    // Only outside strings and comments.
+    let s =
+        parse("( // kind: SPC-TVD\n description: \"SPC-TVD vs Rav-TVD\", driveline: (kind: OD))")
+            .unwrap();
+    assert_eq!(s.description, "SPC-TVD vs Rav-TVD");
+    assert_eq!(s.driveline.kind, DrivelineKind::OpenDiff);
+}
+
+#[test]
+fn minimal_scenes_load_with_defaults() {
+    for text in ["()", "Scene()", "  Scene ( )  \n", "// nothing\n()\n"] {
+        let s = parse(text).unwrap();
+        assert_eq!(
+            s,
+            Scene {
+                name: "x".into(),
+                ..Scene::default()
+            },
+            "{text}"
+        );
+    }
+    let s = parse_scene("(name: \"given\")", Path::new("a/b.ron")).unwrap();
+    assert_eq!(s.name, "given");
+    let s = parse_scene("(\u{feff})", Path::new("a/b.ron"));
+    assert!(s.is_err());
+    let s = parse_scene("\u{feff}()", Path::new("a/b.ron")).unwrap();
+    assert_eq!(s.name, "b");
+}
+
+#[test]
+fn option_fields_take_bare_values_some_and_none() {
+    let a = parse("(stop_after_turn_deg: 90, expect: (radius_m: (30.0, 40.0), outcome: spin))")
+        .unwrap();
+    let b = parse(
+        "(stop_after_turn_deg: Some(90.0), expect: (radius_m: Some((30.0, 40.0)), outcome: Some(spin)))",
+    )
+    .unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.expect.outcome, Some(Outcome::Spin));
+    let c = parse("(stop_after_turn_deg: None, expect: (radius_m: None))").unwrap();
+    assert_eq!(c.stop_after_turn_deg, None);
+    assert_eq!(c.expect.radius_m, None);
+}
+
+#[test]
+fn unreadable_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("missing.ron");
+    let e = load_scene(&path).unwrap_err();
+    assert_eq!((e.line, e.column, e.field.as_str()), (0, 0, FILE_FIELD));
+    assert!(e.message.starts_with("cannot read the scene file: "), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}:0:0: field <file>: ", path.display()))
+    );
+    assert!(!e.to_string().contains("allowed"), "{e}");
+
+    let bad = dir.path().join("bad.ron");
+    std::fs::write(&bad, b"(name: \"\xff\")").unwrap();
+    let e = load_scene(&bad).unwrap_err();
+    assert_eq!((e.line, e.column), (0, 0));
+
+    let good = dir.path().join("circle_60.ron");
+    std::fs::write(&good, "(duration_s: 8.0)").unwrap();
+    let s = load_scene(&good).unwrap();
+    assert_eq!((s.name.as_str(), s.duration_s), ("circle_60", 8.0));
+}
+
+#[test]
+fn syntax_errors() {
+    let e = err("(\n  duration_s: 5.0\n  step_s: 0.01,\n)");
+    assert_at(&e, 3, 3, "duration_s");
+    assert_eq!(e.message, "Expected comma");
+    assert!(e.allowed.contains("`,`"), "{e}");
+
+    let e = err("(\n  vehicle: (mass_kg: 1200.0,\n");
+    assert_at(&e, 2, 29, "vehicle");
+    assert_eq!(e.message, "Unexpected end of RON");
+    assert!(e.allowed.contains("missing `)`"), "{e}");
+
+    // A broken field name after a comma is not blamed on the field before it.
+    let e = err("(\n  vehicle: (\n    mass_kg: 1.0,\n    \"x\": 2.0,\n  ),\n)");
+    assert_at(&e, 4, 5, "vehicle");
+    assert_eq!(e.message, "Expected identifier");
+
+    let e = err("");
+    assert_at(&e, 1, 1, FILE_FIELD);
+    assert!(e.allowed.contains("Scene("), "{e}");
+
+    let e = err("(duration_s: 1.0) junk");
+    assert_at(&e, 1, 19, FILE_FIELD);
+    assert_eq!(e.message, "Non-whitespace trailing characters");
+
+    let e = err("(\n  maneuver: (\n    steer_deg: (points: [(1.0 2.0)]),\n  ),\n)");
+    assert_at(&e, 3, 31, "maneuver.steer_deg.points");
+}
+
+#[test]
+fn unknown_field_lists_the_allowed_ones() {
+    let e = err("(\n  vehicle: (\n    mass_kg: 1200.0,\n    masss: 3,\n  ),\n)");
+    assert_at(&e, 4, 5, "vehicle.masss");
+    assert_eq!(e.message, "unknown field `masss`");
+    assert!(
+        e.allowed.starts_with("mass_kg, wheelbase_m, track_m"),
+        "{e}"
+    );
+    assert!(e.allowed.contains("suspension"), "{e}");
+    assert!(e.to_string().ends_with("max_drive_torque_nm)"), "{e}");
+
+    let e = err("(\n  duration: 5.0,\n)");
+    assert_at(&e, 2, 3, "duration");
+    assert!(e.allowed.contains("duration_s"), "{e}");
+
+    let e = err("(maneuver: (steer_deg: (points: [], interp: Linear)))");
+    assert_at(&e, 1, 37, "maneuver.steer_deg.interp");
+    assert_eq!(e.allowed, "initial, points, interpolation");
+}
+
+#[test]
+fn wrong_types() {
+    let e = err("(\n  duration_s: \"abc\",\n)");
+    assert_at(&e, 2, 15, "duration_s");
+    assert_eq!(e.message, "Expected float");
+    assert_eq!(e.allowed, "a number, e.g. 5.0");
+
+    let e = err("(\n  expect: (\n    y_at: [(5.0, 2.0)],\n  ),\n)");
+    assert_at(&e, 3, 21, "expect.y_at");
+    assert!(e.message.contains("a tuple of size 3"), "{e}");
+    assert!(e.allowed.contains("(t_s, min_m, max_m)"), "{e}");
+
+    let e = err("(expect: (radius_m: 35.0))");
+    assert_at(&e, 1, 21, "expect.radius_m");
+    assert!(e.allowed.contains("(min, max)"), "{e}");
+
+    let e = err("(vehicle: 5)");
+    assert_at(&e, 1, 11, "vehicle");
+
+    let e = err("(maneuver: (steer_deg: 5.0))");
+    assert_at(&e, 1, 24, "maneuver.steer_deg");
+    assert!(e.allowed.starts_with("a schedule"), "{e}");
+
+    let e = err("(driveline: (params: (rav_config: 300)))");
+    assert_at(&e, 1, 35, "driveline.params.rav_config");
+    assert!(e.allowed.contains("1..=12"), "{e}");
+
+    let e = err("Scenario(name: \"a\")");
+    assert_at(&e, 1, 1, FILE_FIELD);
+    assert_eq!(e.allowed, "Scene( ... ) or just ( ... )");
+    let e = err("(vehicle: Vehicle(mass_kg: 1.0))");
+    assert_at(&e, 1, 11, "vehicle");
+    assert!(e.allowed.starts_with("VehicleParams("), "{e}");
+
+    let e = err("(name: 5)");
+    assert_at(&e, 1, 8, "name");
+    assert_eq!(e.allowed, "a string in double quotes");
+
+    // A ratio left out takes the paper's value, and the pair is still validated together.
+    let s = parse("(driveline: (params: (rav: (i_sl: 1.8))))").unwrap();
+    assert_eq!(s.driveline.params.rav.i_ss, 2.0);
+    let e = err("(driveline: (params: (rav: (i_sl: 2.5))))");
+    assert_eq!(e.field, "driveline.params.rav.i_ss");
+
+    let e = err("(duration_s: 1.0,\n  duration_s: 2.0)");
+    assert_at(&e, 2, 3, "duration_s");
+    assert!(e.message.contains("twice"), "{e}");
+}
+
+#[test]
+fn unknown_driveline_kind() {
+    let e = err("(\n  driveline: (\n    kind: Foo,\n  ),\n)");
+    assert_at(&e, 3, 11, "driveline.kind");
+    assert_eq!(e.message, "unknown driveline kind `Foo`");
+    assert_eq!(e.allowed, driveline_kinds());
+    assert!(
+        e.to_string()
+            .ends_with("(allowed: SA, OD, SPC-TVD, STC-TVD, Rav-TVD)")
+    );
+
+    // Columns after a rewritten kind on the same line are those of the original text.
+    let e = err("(driveline: (kind: SPC-TVD, kind: STC-TVD, x: 1))");
+    assert_at(&e, 1, 29, "driveline.kind");
+    let e = err("(driveline: (kind: SPC-TVD, x: 1))");
+    assert_at(&e, 1, 29, "driveline.x");
+    assert!(e.allowed.contains("kind, params"), "{e}");
+
+    for text in [
+        "(driveline: (kind: \"SA\"))",
+        "(driveline: (kind: SPC-XYZ))",
+        "(driveline: (kind: 3))",
+    ] {
+        let e = err(text);
+        assert_at(&e, 1, 20, "driveline.kind");
+        assert_eq!(e.allowed, driveline_kinds(), "{e}");
+    }
+    let e = err("(driveline: (kind: spc-tvd))");
+    assert_eq!(e.field, "driveline.kind", "{e}");
+}
+
+#[test]
+fn unknown_outcome() {
+    let e = err("(\n  expect: (\n    outcome: square,\n  ),\n)");
+    assert_at(&e, 3, 14, "expect.outcome");
+    assert_eq!(e.message, "unknown outcome `square`");
+    assert_eq!(e.allowed, outcomes());
+    let e = err("(expect: (outcome: Some(Circle)))");
+    assert_at(&e, 1, 25, "expect.outcome");
+    assert_eq!(e.allowed, outcomes());
+}
+
+#[test]
+fn non_finite_numbers_are_rejected() {
+    let e = err("(\n  vehicle: (\n    mass_kg: inf,\n  ),\n)");
+    assert_at(&e, 3, 5, "vehicle.mass_kg");
+    assert_eq!(e.message, "inf is not a finite number");
+    assert_eq!(e.allowed, "a finite number");
+
+    let e = err("(\n  duration_s: NaN,\n)");
+    assert_at(&e, 2, 3, "duration_s");
+    assert!(e.message.contains("NaN"), "{e}");
+
+    let e = err("(\n  maneuver: (\n    steer_deg: (points: [(1.0, 2.0), (-inf, 1.0)]),\n  ),\n)");
+    assert_at(&e, 3, 17, "maneuver.steer_deg.points");
+    assert_eq!(e.message, "element [1].0 = -inf is not a finite number");
+
+    let e = err("(expect: (radius_m: (1.0, inf)))");
+    assert_at(&e, 1, 11, "expect.radius_m");
+    let e = err("(driveline: (params: (actuator: (mu_static: NaN))))");
+    assert_at(&e, 1, 34, "driveline.params.actuator.mu_static");
+    let e = err("(stop_after_turn_deg: inf)");
+    assert_at(&e, 1, 2, "stop_after_turn_deg");
+    let e = err("(output: (y_at_s: [1.0, NaN]))");
+    assert_at(&e, 1, 11, "output.y_at_s");
+    assert!(e.message.starts_with("element [1] = NaN"), "{e}");
+}
+
+#[test]
+fn rav_config_out_of_range() {
+    let e = err(
+        "(\n  driveline: (\n    kind: Rav-TVD,\n    params: (\n      rav_config: 13,\n    ),\n  ),\n)",
+    );
+    assert_at(&e, 5, 7, "driveline.params.rav_config");
+    assert!(e.message.contains("13"), "{e}");
+    assert!(e.allowed.contains("1..=12"), "{e}");
+    let e = err("(driveline: (params: (rav_config: 0)))");
+    assert_at(&e, 1, 23, "driveline.params.rav_config");
+    let e = err("(driveline: (params: (rav: (i_sl: 2.5, i_ss: 2.0))))");
+    assert_at(&e, 1, 40, "driveline.params.rav.i_ss");
+}
+
+#[test]
+fn semantic_ranges() {
+    let cases: &[(&str, usize, usize, &str)] = &[
+        ("(step_s: 0.05)", 1, 2, "step_s"),
+        ("(step_s: 0.00001)", 1, 2, "step_s"),
+        ("(duration_s: 0)", 1, 2, "duration_s"),
+        ("(duration_s: 3601)", 1, 2, "duration_s"),
+        ("(vehicle: (mass_kg: 0))", 1, 12, "vehicle.mass_kg"),
+        (
+            "(vehicle: (drag_coefficient: -0.1))",
+            1,
+            12,
+            "vehicle.drag_coefficient",
+        ),
+        (
+            "(vehicle: (suspension: (travel_m: -1)))",
+            1,
+            25,
+            "vehicle.suspension.travel_m",
+        ),
+        (
+            "(vehicle: (cg_to_front_axle_m: 2.6))",
+            1,
+            12,
+            "vehicle.cg_to_front_axle_m",
+        ),
+        ("(maneuver: (launch_s: -1))", 1, 13, "maneuver.launch_s"),
+        (
+            "(maneuver: (target_speed_kmh: (initial: 251)))",
+            1,
+            32,
+            "maneuver.target_speed_kmh.initial",
+        ),
+        (
+            "(maneuver: (steer_deg: (points: [(1, 46)])))",
+            1,
+            25,
+            "maneuver.steer_deg.points",
+        ),
+        (
+            "(maneuver: (steer_deg: (points: [(2, 1), (1, 1)])))",
+            1,
+            25,
+            "maneuver.steer_deg.points",
+        ),
+        (
+            "(maneuver: (actuator2_n: (points: [(2, 50001)])))",
+            1,
+            27,
+            "maneuver.actuator2_n.points",
+        ),
+        (
+            "(maneuver: (actuator1_n: (initial: -1)))",
+            1,
+            27,
+            "maneuver.actuator1_n.initial",
+        ),
+        (
+            "(output: (sample_every_s: 0.0005))",
+            1,
+            11,
+            "output.sample_every_s",
+        ),
+        ("(output: (y_at_s: [-1]))", 1, 11, "output.y_at_s"),
+        ("(stop_after_turn_deg: 0)", 1, 2, "stop_after_turn_deg"),
+        ("(expect: (y_at: [(5, 2.1, 1.9)]))", 1, 11, "expect.y_at"),
+        ("(expect: (radius_m: (40, 30)))", 1, 11, "expect.radius_m"),
+        (
+            "(expect: (final_speed_kmh: (62, 58)))",
+            1,
+            11,
+            "expect.final_speed_kmh",
+        ),
+        (
+            "(driveline: (params: (spc_ratio_fast: 0.9)))",
+            1,
+            23,
+            "driveline.params.spc_ratio_fast",
+        ),
+    ];
+    for &(text, line, col, field) in cases {
+        let e = err(text);
+        assert_at(&e, line, col, field);
+        assert!(!e.allowed.is_empty(), "{e}");
+        assert!(!e.message.contains("(default)"), "{e}");
+    }
+    // The same name in another block is not taken for the offending field.
+    let e = err("(maneuver: (target_speed_kmh: (initial: 5), steer_deg: (initial: 50)))");
+    assert_at(&e, 1, 57, "maneuver.steer_deg.initial");
+    assert!(e.allowed.contains("[-45, 45]"), "{e}");
+}
+
+#[test]
+fn defaults_that_break_a_range_point_at_the_parent() {
+    // cg_to_front_axle_m keeps its default 1.2 m, beyond the shortened wheelbase.
+    let e = err("(\n  vehicle: (\n    wheelbase_m: 1.0,\n  ),\n)");
+    assert_at(&e, 2, 3, "vehicle.cg_to_front_axle_m");
+    assert!(e.message.ends_with("(default)"), "{e}");
+    assert!(e.allowed.contains("wheelbase_m = 1"), "{e}");
+    // mu_static keeps its default 0.11, below the raised mu_kinetic: points at `actuator`.
+    let e = err("(driveline: (params: (\n  actuator: (mu_kinetic: 0.2),\n)))");
+    assert_at(&e, 2, 3, "driveline.params.actuator.mu_static");
+    assert!(e.message.ends_with("(default)"), "{e}");
+    assert!(e.allowed.contains("mu_kinetic"), "{e}");
+    // No written ancestor at all: 1:1.
+    let lexed = Lexed::new("Scene(\n  name: \"a\",\n)");
+    let e = lexed.field_error(
+        FieldError::new("output.sample_every_s", "0.001 is out of range", "x"),
+        Path::new("scenes/x.ron"),
+    );
+    assert_at(&e, 1, 1, "output.sample_every_s");
+    assert_eq!(e.message, "0.001 is out of range (default)");
+}
+
+#[test]
+fn display_format() {
+    let e = SceneError {
+        path: "scenes/x.ron".into(),
+        line: 12,
+        column: 5,
+        field: "maneuver.steer_deg.points".into(),
+        message: "bad".into(),
+        allowed: "good".into(),
+    };
+    assert_eq!(
+        e.to_string(),
+        "scenes/x.ron:12:5: field maneuver.steer_deg.points: bad (allowed: good)"
+    );
+    let e = SceneError {
+        allowed: String::new(),
+        ..e
+    };
+    assert_eq!(
+        e.to_string(),
+        "scenes/x.ron:12:5: field maneuver.steer_deg.points: bad"
+    );
+}
+
+#[test]
+fn lexer_handles_strings_comments_and_raw_strings() {
+    let text = "(\n  /* a /* nested */ comment with kind: x */ name: r#\"a \"(quoted\" ]\"#,\n  description: \"esc \\\" ( [\", // x: (\n  duration_s: 0,\n)";
+    let e = err(text);
+    assert_at(&e, 4, 3, "duration_s");
+}
+
+fn mutate(base: &str, ops: &[(usize, u8, bool)]) -> String {
+    let mut bytes = base.as_bytes().to_vec();
+    for &(at, b, insert) in ops {
+        if bytes.is_empty() {
+            break;
+        }
+        let at = at % bytes.len();
+        if insert {
+            bytes.insert(at, b);
+        } else {
+            bytes.remove(at);
+        }
+    }
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn random_text_never_panics(text in "\\PC{0,200}") {
+        let _ = parse(&text);
+    }
+
+    #[test]
+    fn ron_like_text_never_panics(text in "[()\\[\\]{}:,\"'#/*r a-z_0-9.\\-\\n]{0,120}") {
+        let _ = parse(&text);
+    }
+
+    #[test]
+    fn mutated_scene_never_panics(
+        ops in proptest::collection::vec((0usize..4000, proptest::sample::select(
+            b"()[]{}:,\"'#/*r \n-0.9eSPC-TVDinfNaN".to_vec()), any::<bool>()), 1..12)
+    ) {
+        let text = mutate(FULL, &ops);
+        match parse(&text) {
+            Ok(_) => {}
+            Err(e) => {
+                prop_assert!(!e.field.is_empty());
+                prop_assert!(e.line >= 1);
+                prop_assert!(e.column >= 1);
+            }
+        }
+    }
+}
