@@ -2,12 +2,14 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tvdsim::driveline::solve::LinearLoad;
-use tvdsim::driveline::{Driveline, DrivelineKind, DrivelineParams};
+use tvdsim::driveline::{DrivelineKind, DrivelineSpec};
 
 fn bench_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("driveline_step");
     for kind in DrivelineKind::ALL {
-        let mut d = Driveline::build(kind, &DrivelineParams::default()).unwrap();
+        let mut d = DrivelineSpec::default_for(kind)
+            .build(tvdsim::driveline::PAPER_WHEEL_INERTIA_KGM2)
+            .unwrap();
         d.set_rolling_speed(50.0);
         d.set_actuator_force(0, 7200.0);
         let n = d.network.shaft_count();

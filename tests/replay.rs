@@ -207,7 +207,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     app.update();
     drive(&mut app, 30.0, -2.0, 0.0, 9);
     let mut second = first.clone();
-    second.driveline.kind = DrivelineKind::SpcTvd;
+    second.driveline = tvdsim::driveline::DrivelineSpec::default_for(DrivelineKind::SpcTvd);
     app.world_mut().write_message(Restart {
         settings: SimSettings::new(second.clone()),
         car: build_car(&second).unwrap(),

@@ -13,7 +13,7 @@ fn scene(kind: DrivelineKind) -> Scene {
         name: format!("test-{kind}"),
         ..Scene::default()
     };
-    s.driveline.kind = kind;
+    s.driveline = tvdsim::driveline::DrivelineSpec::default_for(kind);
     s
 }
 
@@ -219,7 +219,7 @@ fn a_restart_starts_over_with_the_new_car_like_a_fresh_run() {
     let kinds: Vec<_> = world
         .query::<&Car>()
         .iter(world)
-        .map(|c| c.driveline.kind)
+        .map(|c| c.driveline.kind())
         .collect();
     assert_eq!(kinds, [DrivelineKind::RavTvd], "exactly the new car");
     let ticks = world.resource::<SimClock>().tick;

@@ -9,6 +9,7 @@
 //! [`super::solve`]), so an element at zero relative speed never chatters, at any step size.
 
 use super::network::ShaftId;
+use super::params::{ParamError, positive};
 
 /// Coulomb friction law of a multi-plate clutch or brake.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -37,6 +38,30 @@ impl FrictionLaw {
                 / (Self::PAPER_MAX_FORCE_N * mu_kinetic * f64::from(friction_faces)),
             friction_faces,
         }
+    }
+
+    /// Checks every field; errors name it as `{prefix}.field`.
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        positive(&format!("{prefix}.mu_kinetic"), self.mu_kinetic)?;
+        positive(
+            &format!("{prefix}.effective_radius_m"),
+            self.effective_radius_m,
+        )?;
+        if !(self.mu_static.is_finite() && self.mu_static >= self.mu_kinetic) {
+            return Err(ParamError::new(
+                &format!("{prefix}.mu_static"),
+                self.mu_static,
+                "a finite number >= mu_kinetic",
+            ));
+        }
+        if self.friction_faces == 0 {
+            return Err(ParamError::new(
+                &format!("{prefix}.friction_faces"),
+                self.friction_faces,
+                "an integer >= 1",
+            ));
+        }
+        Ok(())
     }
 
     /// Kinetic torque capacity (N m) at press-on force `force_n`.

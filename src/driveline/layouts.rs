@@ -1,4 +1,4 @@
-//! Builders for the five drivelines of the paper, all from the same network parts.
+//! A built driveline and the parts every builder (see [`super::spec`]) starts from.
 //!
 //! Shaft naming is shared so telemetry columns line up: `in` (differential carrier and whatever is
 //! fixed to it), `w1`, `w2` (the two wheel half-shafts; W1 is the wheel the first actuator speeds up),
@@ -8,10 +8,10 @@ use std::fmt;
 
 use super::configs::RavConfig;
 use super::friction::FrictionElement;
-use super::gearsets::{Member, planetary_constraint, ravigneaux_constraints};
 use super::network::{Constraint, Network, ShaftId};
-use super::params::{DrivelineParams, ParamError, positive};
+use super::params::{ParamError, positive};
 use super::solve::{LinearLoad, StepReport};
+use super::spec::DrivelineSpec;
 
 /// Which driveline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -76,8 +76,8 @@ pub struct Actuator {
 /// and the displays need.
 #[derive(Debug, Clone)]
 pub struct Driveline {
-    pub kind: DrivelineKind,
-    pub params: DrivelineParams,
+    /// What it was built from (its kind and that kind's parameters).
+    pub spec: DrivelineSpec,
     pub network: Network,
     /// Shaft speeds (rad/s), in network order.
     pub speeds_radps: Vec<f64>,
@@ -95,99 +95,9 @@ pub struct Driveline {
 }
 
 impl Driveline {
-    pub fn build(kind: DrivelineKind, params: &DrivelineParams) -> Result<Self, ParamError> {
-        params.validate()?;
-        let mut net = Network::default();
-        let input = net.add_shaft("in", params.input_inertia_kgm2);
-        let w1 = net.add_shaft("w1", params.wheel_inertia_kgm2);
-        let w2 = net.add_shaft("w2", params.wheel_inertia_kgm2);
-        let mut actuators = Vec::new();
-        let mut rav_config = None;
-        let law = params.actuator;
-        let mut add_actuator = |net: &mut Network, f: FrictionElement| {
-            let name = f.name.clone();
-            let friction = net.add_friction(f);
-            actuators.push(Actuator { name, friction });
-        };
-        match kind {
-            DrivelineKind::SolidAxle => {
-                net.add_constraint(Constraint::rigid("axle w1", w1, input));
-                net.add_constraint(Constraint::rigid("axle w2", w2, input));
-            }
-            DrivelineKind::OpenDiff => {
-                net.add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
-            }
-            DrivelineKind::SpcTvd => {
-                // Deur et al. (2010) superposition layout: carrier -> gear pair -> clutch drum; the
-                // clutch's other half is wheel 1's half-shaft. G1 speeds up, G2 slows down.
-                net.add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
-                let d1 = net.add_shaft("d1", params.member_inertia_kgm2);
-                let d2 = net.add_shaft("d2", params.member_inertia_kgm2);
-                net.add_constraint(Constraint::gear_pair(
-                    "G1",
-                    input,
-                    d1,
-                    params.spc_ratio_fast,
-                ));
-                net.add_constraint(Constraint::gear_pair(
-                    "G2",
-                    input,
-                    d2,
-                    params.spc_ratio_slow,
-                ));
-                add_actuator(&mut net, FrictionElement::clutch("C1", d1, w1, law));
-                add_actuator(&mut net, FrictionElement::clutch("C2", d2, w1, law));
-            }
-            DrivelineKind::StcTvd => {
-                // Two simple planetary sets between the carrier and wheel 1, each with its sun
-                // braked: PG1 (carrier on IN, ring on W1) locks W1/IN = (1+z)/z (faster), PG2 (ring on
-                // IN, carrier on W1) locks W1/IN = z/(1+z) (slower).
-                net.add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
-                let s1 = net.add_shaft("s1", params.member_inertia_kgm2);
-                let s2 = net.add_shaft("s2", params.member_inertia_kgm2);
-                let ring = params.ring_radius_m;
-                let sun = ring / params.stc_ring_sun_ratio;
-                net.add_constraint(planetary_constraint("PG1", sun, ring, s1, input, w1));
-                net.add_constraint(planetary_constraint("PG2", sun, ring, s2, w1, input));
-                add_actuator(&mut net, FrictionElement::brake("B1", s1, law));
-                add_actuator(&mut net, FrictionElement::brake("B2", s2, law));
-            }
-            DrivelineKind::RavTvd => {
-                let config = RavConfig::table1(params.rav_config)?;
-                net.add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
-                let b1 = net.add_shaft("b1", params.member_inertia_kgm2);
-                let b2 = net.add_shaft("b2", params.member_inertia_kgm2);
-                let shaft_of = |m: Member| {
-                    if m == config.input {
-                        input
-                    } else if m == config.w1 {
-                        w1
-                    } else if m == config.b1 {
-                        b1
-                    } else {
-                        b2
-                    }
-                };
-                let radii = params.rav.radii_m(params.ring_radius_m);
-                net.add_constraints(ravigneaux_constraints(radii, shaft_of));
-                add_actuator(&mut net, FrictionElement::brake("B1", b1, law));
-                add_actuator(&mut net, FrictionElement::brake("B2", b2, law));
-                rav_config = Some(config);
-            }
-        }
-        let speeds_radps = vec![0.0; net.shaft_count()];
-        Ok(Self {
-            kind,
-            params: params.clone(),
-            network: net,
-            speeds_radps,
-            input,
-            drive: input,
-            wheels: [w1, w2],
-            actuators,
-            rav_config,
-            last_step: StepReport::default(),
-        })
+    /// Which driveline this is.
+    pub fn kind(&self) -> DrivelineKind {
+        self.spec.kind()
     }
 
     /// Adds the powertrain ahead of the differential: a shaft of `inertia_kgm2` (engine and gearbox
@@ -257,5 +167,58 @@ impl Driveline {
 
     pub fn speed(&self, shaft: ShaftId) -> f64 {
         self.speeds_radps[shaft.0]
+    }
+}
+
+/// What every builder starts from: the network with the carrier and the two wheel half-shafts,
+/// then the builder's own members, constraints and actuators.
+pub(super) struct Parts {
+    pub net: Network,
+    pub input: ShaftId,
+    pub w1: ShaftId,
+    pub w2: ShaftId,
+    pub actuators: Vec<Actuator>,
+    pub rav_config: Option<RavConfig>,
+}
+
+impl Parts {
+    /// The carrier `in` and the wheel shafts `w1`, `w2`, each of the vehicle's wheel inertia.
+    pub fn new(input_inertia_kgm2: f64, wheel_inertia_kgm2: f64) -> Result<Self, ParamError> {
+        positive("wheel_inertia_kgm2", wheel_inertia_kgm2)?;
+        let mut net = Network::default();
+        let input = net.add_shaft("in", input_inertia_kgm2);
+        let w1 = net.add_shaft("w1", wheel_inertia_kgm2);
+        let w2 = net.add_shaft("w2", wheel_inertia_kgm2);
+        Ok(Self {
+            net,
+            input,
+            w1,
+            w2,
+            actuators: Vec::new(),
+            rav_config: None,
+        })
+    }
+
+    /// Adds a TVD actuator (a brake or clutch) to the network.
+    pub fn add_actuator(&mut self, f: FrictionElement) {
+        let name = f.name.clone();
+        let friction = self.net.add_friction(f);
+        self.actuators.push(Actuator { name, friction });
+    }
+
+    /// The built driveline, at rest, drive torque entering at the carrier.
+    pub fn finish(self, spec: DrivelineSpec) -> Driveline {
+        let speeds_radps = vec![0.0; self.net.shaft_count()];
+        Driveline {
+            spec,
+            network: self.net,
+            speeds_radps,
+            input: self.input,
+            drive: self.input,
+            wheels: [self.w1, self.w2],
+            actuators: self.actuators,
+            rav_config: self.rav_config,
+            last_step: StepReport::default(),
+        }
     }
 }

@@ -11,6 +11,7 @@ pub mod layouts;
 pub mod network;
 pub mod params;
 pub mod solve;
+pub mod spec;
 pub mod transfer;
 
 pub use configs::{BrakeEffect, ConfigAnalysis, RavConfig, analyse_all};
@@ -18,8 +19,12 @@ pub use friction::{FrictionElement, FrictionLaw, SlipState};
 pub use gearsets::{Member, RavRatios};
 pub use layouts::{Actuator, Driveline, DrivelineKind};
 pub use network::{Constraint, Network, ShaftId};
-pub use params::{DrivelineParams, ParamError};
+pub use params::ParamError;
 pub use solve::{LinearLoad, StepReport};
+pub use spec::{
+    DrivelineSpec, OpenDiffParams, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams, SolidAxleParams,
+    SpcTvdParams, StcTvdParams,
+};
 
 #[cfg(test)]
 mod tests;

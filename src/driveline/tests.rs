@@ -7,12 +7,14 @@ use super::friction::{FrictionElement, FrictionLaw, SlipState};
 use super::gearsets::RavRatios;
 use super::layouts::{Driveline, DrivelineKind};
 use super::network::Network;
-use super::params::DrivelineParams;
 use super::solve::LinearLoad;
+use super::spec::{DrivelineSpec, OpenDiffParams, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams};
 use super::transfer::actuator_transfer;
 
 fn paper_rav() -> Driveline {
-    Driveline::build(DrivelineKind::RavTvd, &DrivelineParams::default()).unwrap()
+    DrivelineSpec::default()
+        .build(PAPER_WHEEL_INERTIA_KGM2)
+        .unwrap()
 }
 
 fn idx(d: &Driveline, name: &str) -> usize {
@@ -128,7 +130,9 @@ fn fig5_brakes_turn_w1_opposite_ways_and_accelerations_are_constant() {
 
 #[test]
 fn constraint_drift_stays_at_rounding_level_over_a_million_steps() {
-    let mut d = Driveline::build(DrivelineKind::RavTvd, &DrivelineParams::default()).unwrap();
+    let mut d = DrivelineSpec::default()
+        .build(PAPER_WHEEL_INERTIA_KGM2)
+        .unwrap();
     d.set_rolling_speed(50.0);
     d.set_actuator_force(0, 3000.0);
     let n = d.network.shaft_count();
@@ -153,7 +157,11 @@ fn constraint_drift_stays_at_rounding_level_over_a_million_steps() {
 fn every_driveline() -> Vec<Driveline> {
     DrivelineKind::ALL
         .iter()
-        .map(|&k| Driveline::build(k, &DrivelineParams::default()).unwrap())
+        .map(|&k| {
+            DrivelineSpec::default_for(k)
+                .build(PAPER_WHEEL_INERTIA_KGM2)
+                .unwrap()
+        })
         .collect()
 }
 
@@ -179,7 +187,7 @@ fn power_balances_every_step_for_every_driveline_slipping_and_stuck() {
             assert!(
                 r.power_residual_w().abs() < 1e-9 * scale,
                 "{}: t = {t}: residual {} W of {scale}",
-                d.kind,
+                d.kind(),
                 r.power_residual_w()
             );
             assert!(
@@ -287,14 +295,7 @@ fn a_clutch_locks_two_shafts_and_the_locked_pair_shares_the_load() {
 fn a_stiff_implicit_wheel_load_is_stable_at_1_khz() {
     // A tire-like slope of -2e4 N m s/rad on a 0.34 kg m^2 wheel: h |D| / J = 59, far beyond the
     // explicit limit of 2; the implicit step must settle on the equilibrium speed without ringing.
-    let mut d = Driveline::build(
-        DrivelineKind::OpenDiff,
-        &DrivelineParams {
-            wheel_inertia_kgm2: 0.3381,
-            ..DrivelineParams::default()
-        },
-    )
-    .unwrap();
+    let mut d = OpenDiffParams::default().build(0.3381).unwrap();
     let n = d.network.shaft_count();
     let target = 50.0;
     let mut prev_err = f64::INFINITY;
@@ -362,7 +363,9 @@ fn halving_the_step_converges_at_first_order() {
 #[test]
 fn open_differential_splits_torque_equally_and_solid_axle_locks_the_wheels() {
     for kind in [DrivelineKind::OpenDiff, DrivelineKind::SolidAxle] {
-        let mut d = Driveline::build(kind, &DrivelineParams::default()).unwrap();
+        let mut d = DrivelineSpec::default_for(kind)
+            .build(PAPER_WHEEL_INERTIA_KGM2)
+            .unwrap();
         let n = d.network.shaft_count();
         // hold the wheels near different speeds with stiff speed-controlling loads
         let targets = [30.0, 34.0];
@@ -408,13 +411,11 @@ fn open_differential_splits_torque_equally_and_solid_axle_locks_the_wheels() {
 fn rav_lever_transfer_matches_the_network_derivation_for_all_twelve_configs() {
     let ratios = RavRatios::PAPER;
     for a in analyse_all(&ratios) {
-        let d = Driveline::build(
-            DrivelineKind::RavTvd,
-            &DrivelineParams {
-                rav_config: a.config.no,
-                ..DrivelineParams::default()
-            },
-        )
+        let d = RavTvdParams {
+            config: a.config.no,
+            ..RavTvdParams::default()
+        }
+        .build(PAPER_WHEEL_INERTIA_KGM2)
         .unwrap();
         for b in 0..2 {
             let lever = a.brakes[b].torque_transfer;
@@ -443,7 +444,9 @@ fn the_dynamic_solver_moves_the_quasi_static_torque_for_every_tvd() {
         DrivelineKind::RavTvd,
     ] {
         for act in 0..2 {
-            let mut d = Driveline::build(kind, &DrivelineParams::default()).unwrap();
+            let mut d = DrivelineSpec::default_for(kind)
+                .build(PAPER_WHEEL_INERTIA_KGM2)
+                .unwrap();
             d.set_rolling_speed(40.0);
             d.set_actuator_force(act, 3600.0);
             let expected = actuator_transfer(&d, act);
@@ -515,25 +518,19 @@ fn impossible_ratios_and_configurations_are_refused_with_the_value_named() {
     assert_eq!(RavRatios::new(0.9, 2.0).unwrap_err().field, "i_sl");
     assert_eq!(RavRatios::new(f64::NAN, 2.0).unwrap_err().field, "i_sl");
     assert!(RavConfig::table1(0).is_err() && RavConfig::table1(13).is_err());
-    let bad = DrivelineParams {
-        wheel_inertia_kgm2: -1.0,
-        ..DrivelineParams::default()
-    };
-    let e = Driveline::build(DrivelineKind::OpenDiff, &bad).unwrap_err();
+    let e = OpenDiffParams::default().build(-1.0).unwrap_err();
     assert_eq!(e.field, "wheel_inertia_kgm2");
-    let bad = DrivelineParams {
-        rav_config: 13,
-        ..DrivelineParams::default()
+    let bad = RavTvdParams {
+        config: 13,
+        ..RavTvdParams::default()
     };
     assert_eq!(
-        Driveline::build(DrivelineKind::RavTvd, &bad)
-            .unwrap_err()
-            .field,
-        "rav_config"
+        bad.build(PAPER_WHEEL_INERTIA_KGM2).unwrap_err().field,
+        "config"
     );
-    let bad = DrivelineParams {
+    let bad = RavTvdParams {
         ring_radius_m: f64::INFINITY,
-        ..DrivelineParams::default()
+        ..RavTvdParams::default()
     };
-    assert!(Driveline::build(DrivelineKind::RavTvd, &bad).is_err());
+    assert!(bad.build(PAPER_WHEEL_INERTIA_KGM2).is_err());
 }

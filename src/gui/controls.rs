@@ -8,9 +8,9 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use super::file_browser::FileBrowser;
 use super::input::Manual;
-use crate::driveline::DrivelineKind;
 use crate::driveline::configs::{RavConfig, analyse};
 use crate::driveline::gearsets::RavRatios;
+use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::scene::schema::Scene;
 use crate::sim::command::{CommandSource, DriveCommand};
 use crate::sim::runner::build_car;
@@ -77,35 +77,38 @@ fn control_panel(
             let ed = &mut *editor;
             ui.horizontal(|ui| {
                 ui.label("driveline");
-                let kind = &mut ed.scene.driveline.kind;
+                let mut kind = ed.scene.driveline.kind();
                 egui::ComboBox::from_id_salt("driveline")
                     .selected_text(kind.code())
                     .show_ui(ui, |ui| {
                         for k in DrivelineKind::ALL {
-                            ui.selectable_value(kind, k, k.code());
+                            ui.selectable_value(&mut kind, k, k.code());
                         }
                     });
+                // Another kind starts from that kind's own defaults.
+                if kind != ed.scene.driveline.kind() {
+                    ed.scene.driveline = DrivelineSpec::default_for(kind);
+                }
             });
-            let params = &mut ed.scene.driveline.params;
-            if ed.scene.driveline.kind == DrivelineKind::RavTvd {
+            if let DrivelineSpec::RavTvd(params) = &mut ed.scene.driveline {
                 ui.horizontal(|ui| {
                     ui.label("i_sl");
                     ui.add(
-                        egui::DragValue::new(&mut params.rav.i_sl)
+                        egui::DragValue::new(&mut params.ratios.i_sl)
                             .speed(0.01)
                             .range(1.01..=5.0),
                     );
                     ui.label("i_ss");
                     ui.add(
-                        egui::DragValue::new(&mut params.rav.i_ss)
+                        egui::DragValue::new(&mut params.ratios.i_ss)
                             .speed(0.01)
                             .range(1.02..=8.0),
                     );
                 });
-                match RavRatios::new(params.rav.i_sl, params.rav.i_ss) {
+                match RavRatios::new(params.ratios.i_sl, params.ratios.i_ss) {
                     Ok(ratios) => {
                         egui::ComboBox::from_id_salt("config")
-                            .selected_text(format!("configuration {}", params.rav_config))
+                            .selected_text(format!("configuration {}", params.config))
                             .show_ui(ui, |ui| {
                                 for c in RavConfig::all() {
                                     let a = analyse(c, &ratios);
@@ -118,11 +121,11 @@ fn control_panel(
                                         c.b2,
                                         if a.feasible { "TVD" } else { "not a TVD" }
                                     );
-                                    ui.selectable_value(&mut params.rav_config, c.no, text)
+                                    ui.selectable_value(&mut params.config, c.no, text)
                                         .on_hover_text(a.reason());
                                 }
                             });
-                        if let Ok(c) = RavConfig::table1(params.rav_config) {
+                        if let Ok(c) = RavConfig::table1(params.config) {
                             let a = analyse(c, &ratios);
                             ui.label(format!(
                                 "{}: {}",

@@ -10,7 +10,7 @@ use bevy_egui::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, 
 
 use crate::driveline::configs::RavConfig;
 use crate::driveline::gearsets::{Member, RavRatios};
-use crate::driveline::{Driveline, SlipState};
+use crate::driveline::{Driveline, DrivelineSpec, SlipState};
 
 fn state_colour(s: SlipState) -> Color32 {
     match s {
@@ -167,7 +167,10 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
 
 /// STC-TVD: each simple planetary set's lever (carrier 0, ring 1, sun -z) with its braked sun.
 fn stc_levers(d: &Driveline) -> Vec<(String, Vec<Node>)> {
-    let z = d.params.stc_ring_sun_ratio;
+    let z = match &d.spec {
+        DrivelineSpec::StcTvd(p) => p.ring_sun_ratio,
+        _ => return Vec::new(),
+    };
     // PG1: carrier on IN, ring on W1, sun s1 (B1); PG2: ring on IN, carrier on W1, sun s2 (B2)
     [("PG1", "in", "w1", "s1", 0), ("PG2", "w1", "in", "s2", 1)]
         .into_iter()
@@ -198,6 +201,9 @@ fn stc_levers(d: &Driveline) -> Vec<(String, Vec<Node>)> {
 /// speed, so they lie on one line through zero), with W1 at its own speed ratio: each clutch's slip
 /// is the gap between W1 and its drum.
 fn spc_lever(d: &Driveline) -> Vec<Node> {
+    let DrivelineSpec::SpcTvd(p) = &d.spec else {
+        return Vec::new();
+    };
     let w_in = speed_of(d, "in");
     let w1 = speed_of(d, "w1");
     let ratio_w1 = if w_in.abs() > 1e-6 { w1 / w_in } else { 1.0 };
@@ -212,36 +218,27 @@ fn spc_lever(d: &Driveline) -> Vec<Node> {
     };
     vec![
         node(0.0, 0.0, "0", None),
-        node(
-            d.params.spc_ratio_slow,
-            speed_of(d, "d2"),
-            "C2 drum",
-            Some(1),
-        ),
+        node(p.ratio_slow, speed_of(d, "d2"), "C2 drum", Some(1)),
         node(1.0, w_in, "carrier", None),
         node(ratio_w1, w1, "W1", None),
-        node(
-            d.params.spc_ratio_fast,
-            speed_of(d, "d1"),
-            "C1 drum",
-            Some(0),
-        ),
+        node(p.ratio_fast, speed_of(d, "d1"), "C1 drum", Some(0)),
     ]
 }
 
 /// The lever panel for any driveline: the Ravigneaux lever (Rav-TVD), the planetary levers
 /// (STC-TVD) or the clutch-drum lever (SPC-TVD), beside the differential lever.
 pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
-    use crate::driveline::DrivelineKind;
-    let rav = match d.kind {
-        DrivelineKind::RavTvd => d.rav_config.as_ref().map(|cfg| {
+    let rav = match &d.spec {
+        DrivelineSpec::RavTvd(p) => d.rav_config.as_ref().map(|cfg| {
             vec![(
                 format!("Ravigneaux lever, configuration {}", cfg.no),
-                rav_nodes(d, cfg, &d.params.rav),
+                rav_nodes(d, cfg, &p.ratios),
             )]
         }),
-        DrivelineKind::StcTvd => Some(stc_levers(d)),
-        DrivelineKind::SpcTvd => Some(vec![("clutch drums, ratio axis".to_string(), spc_lever(d))]),
+        DrivelineSpec::StcTvd(_) => Some(stc_levers(d)),
+        DrivelineSpec::SpcTvd(_) => {
+            Some(vec![("clutch drums, ratio axis".to_string(), spc_lever(d))])
+        }
         _ => None,
     };
     let diff = diff_nodes(d);
@@ -286,7 +283,7 @@ pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
         None => draw_lever(
             ui,
             rect,
-            &format!("{} differential lever", d.kind),
+            &format!("{} differential lever", d.kind()),
             &diff,
             lo,
             hi,

@@ -88,7 +88,7 @@ fn draw_panels(
         .show(&mut viewport, |ui| {
             match car {
                 Some(car) => {
-                    ui.heading(format!("{} driveline", car.driveline.kind));
+                    ui.heading(format!("{} driveline", car.driveline.kind()));
                     lever_panel(ui, &car.driveline);
                 }
                 None => {

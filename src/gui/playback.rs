@@ -408,7 +408,7 @@ fn timeline_panel(
                 pb.segment + 1,
                 pb.replay.segments.len(),
                 seg.header.cause.describe(),
-                seg.header.scene.driveline.kind.code()
+                seg.header.scene.driveline.kind().code()
             ));
             ui.horizontal(|ui| {
                 let playing = !time.is_paused() || pb.resume_after_seek;

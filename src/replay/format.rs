@@ -1,4 +1,4 @@
-//! The replay file format (version 2), little-endian throughout:
+//! The replay file format (version 3), little-endian throughout:
 //!
 //! ```text
 //! magic "TVDSIMRP" | format version u32 | header length u32 | header (JSON: tool version, sample
@@ -11,7 +11,8 @@
 //! A drive is a list of segments: each starts a fresh run of its scene (the start, a reset, new
 //! parameters or driveline from the UI, a loaded scene), so a drive with resets re-simulates as
 //! one fresh run per segment. Commands are stored only when they change, so a long drive stays
-//! small. Version 1 files (one segment, header with a single scene) are still read.
+//! small. Version 1 files (one segment, header with a single scene) and version 2 files (the old
+//! driveline form) are still read, and re-simulate bit for bit.
 //!
 //! A file is accepted only whole: a wrong magic (foreign file), a newer version, a short read
 //! anywhere (truncation), a bad checksum (corruption) or trailing bytes are each reported with the
@@ -29,7 +30,9 @@ use crate::sim::command::DriveCommand;
 
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
 pub const END: &[u8; 8] = b"TVDSIMEN";
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: the scene's driveline in the tagged form (`kind` and that kind's fields); 1 and 2 hold the
+/// old form (`kind`, `params`), converted on reading.
+pub const FORMAT_VERSION: u32 = 3;
 const COMMAND_BYTES: usize = 8 + 4 * 8 + 1 + 8;
 const SAMPLE_BYTES: usize = 8 + SAMPLE_FIELDS * 8;
 pub const SAMPLE_FIELDS: usize = 12;
@@ -209,8 +212,24 @@ impl Replay {
         let header_bytes = r.take(header_len, "the header")?;
         let bad_header =
             |e: serde_json::Error| r.error(header_at, format!("the header is not valid: {e}"));
+        // Formats 1 and 2 hold the old driveline form: converted in the JSON before it is read.
+        let mut json: serde_json::Value =
+            serde_json::from_slice(header_bytes).map_err(bad_header)?;
+        if version < 3 {
+            let scenes: Vec<&mut serde_json::Value> = match json.get_mut("segments") {
+                Some(serde_json::Value::Array(segs)) => segs
+                    .iter_mut()
+                    .filter_map(|seg| seg.get_mut("scene"))
+                    .collect(),
+                _ => json.get_mut("scene").into_iter().collect(),
+            };
+            for scene in scenes {
+                crate::scene::upgrade_old_drivelines(scene)
+                    .map_err(|e| r.error(header_at, format!("the header is not valid: {e}")))?;
+            }
+        }
         let header = if version == 1 {
-            let v1: HeaderV1 = serde_json::from_slice(header_bytes).map_err(bad_header)?;
+            let v1: HeaderV1 = serde_json::from_value(json).map_err(bad_header)?;
             HeaderV2 {
                 tool_version: v1.tool_version,
                 sample_every_ticks: v1.sample_every_ticks,
@@ -222,7 +241,7 @@ impl Replay {
                 }],
             }
         } else {
-            serde_json::from_slice(header_bytes).map_err(bad_header)?
+            serde_json::from_value(json).map_err(bad_header)?
         };
         if header.segments.is_empty() {
             return Err(r.error(

@@ -124,24 +124,16 @@ pub(super) fn hint_for_path(path: &str, code: &ron::Error) -> Option<String> {
     }
     let last = path.rsplit('.').next().unwrap_or(path);
     let in_maneuver = path.starts_with("maneuver.");
+    if path == "driveline.kind" {
+        return Some(driveline_kinds());
+    }
+    if path == "expect.outcome" {
+        return Some(format!("one of {}, or None", outcomes()));
+    }
+    if let Some((_, hint)) = PATH_HINTS.iter().find(|(paths, _)| paths.contains(&path)) {
+        return Some(hint.to_string());
+    }
     Some(match path {
-        "driveline.kind" => driveline_kinds(),
-        "expect.outcome" => format!("one of {}, or None", outcomes()),
-        "expect.y_at" => {
-            "a list of (t_s, min_m, max_m) triples, e.g. [(5.0, 1.9, 2.1)]".to_string()
-        }
-        "expect.radius_m" | "expect.final_speed_kmh" => {
-            "(min, max), e.g. (30.0, 40.0), or None".to_string()
-        }
-        "expect.max_lateral_accel_mps2" | "stop_after_turn_deg" | "output.steady_from_s" => {
-            "a number, e.g. 5.0, or None".to_string()
-        }
-        "output.y_at_s" => "a list of times in s, e.g. [5.0, 10.0]".to_string(),
-        "tire.file" => "a file name in double quotes, or None".to_string(),
-        "name" | "description" => "a string in double quotes".to_string(),
-        "driveline.params.rav_config" => "an integer 1..=12 (the paper's Table 1)".to_string(),
-        "driveline.params.actuator.friction_faces" => "an integer >= 1".to_string(),
-        "driveline.params.rav" => "(i_sl: number, i_ss: number)".to_string(),
         _ if in_maneuver && last == "points" => {
             "a list of (t_s, value) pairs, e.g. [(1.0, 10.0), (2.0, 0.0)]".to_string()
         }
@@ -155,6 +147,36 @@ pub(super) fn hint_for_path(path: &str, code: &ron::Error) -> Option<String> {
         _ => return None,
     })
 }
+
+/// Fields whose form the type alone does not describe well: (their dotted paths, what they take).
+/// A test writes each path into a scene and checks the schema knows it.
+pub(super) const PATH_HINTS: &[(&[&str], &str)] = &[
+    (
+        &["expect.y_at"],
+        "a list of (t_s, min_m, max_m) triples, e.g. [(5.0, 1.9, 2.1)]",
+    ),
+    (
+        &["expect.radius_m", "expect.final_speed_kmh"],
+        "(min, max), e.g. (30.0, 40.0), or None",
+    ),
+    (
+        &[
+            "expect.max_lateral_accel_mps2",
+            "stop_after_turn_deg",
+            "output.steady_from_s",
+        ],
+        "a number, e.g. 5.0, or None",
+    ),
+    (&["output.y_at_s"], "a list of times in s, e.g. [5.0, 10.0]"),
+    (&["tire.file"], "a file name in double quotes, or None"),
+    (&["name", "description"], "a string in double quotes"),
+    (
+        &["driveline.config"],
+        "an integer 1..=12 (the paper's Table 1)",
+    ),
+    (&["driveline.actuator.friction_faces"], "an integer >= 1"),
+    (&["driveline.ratios"], "(i_sl: number, i_ss: number)"),
+];
 
 /// What is allowed, from the error alone.
 pub(super) fn hint_for_code(code: &ron::Error, top_level: bool) -> String {

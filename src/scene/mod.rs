@@ -5,6 +5,7 @@
 //! ranges, `finite` the walk that finds non-finite numbers, `positions` the light RON lexer that
 //! places every error at its file:line:col and field, `hints` what a field allows.
 
+mod driveline;
 pub mod expect;
 mod finite;
 mod hints;
@@ -17,6 +18,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use driveline::upgrade_old_drivelines;
 pub use hints::{driveline_kinds, outcomes};
 pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
 pub use schema::Scene;

@@ -5,6 +5,7 @@
 use std::borrow::Cow;
 use std::path::Path;
 
+use super::driveline::{DRIVELINE_FIELD, TAG};
 use super::hints::{dashed_kinds, enum_what, hint_for_code, hint_for_path};
 use super::load::{FILE_FIELD, SceneError};
 use super::validate::FieldError;
@@ -274,11 +275,19 @@ impl<'a> Lexed<'a> {
         let (field, message, allowed) = match &e.code {
             E::NoSuchStructField {
                 expected, found, ..
-            } => (
-                join(parent, Some(found)),
-                format!("unknown field `{found}`"),
-                expected.join(", "),
-            ),
+            } => {
+                // A driveline variant's struct does not list the tag beside its fields.
+                let tag = (join(parent, None) == DRIVELINE_FIELD && !expected.contains(&TAG))
+                    .then_some(TAG);
+                (
+                    join(parent, Some(found)),
+                    format!("unknown field `{found}`"),
+                    tag.into_iter()
+                        .chain(expected.iter().copied())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                )
+            }
             E::MissingStructField { field, .. } => (
                 join(parent, Some(field)),
                 format!("missing field `{field}` (this struct has no defaults)"),

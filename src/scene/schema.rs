@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::driveline::{DrivelineKind, DrivelineParams};
+use crate::driveline::DrivelineSpec;
 use crate::vehicle::params::VehicleParams;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,22 +39,6 @@ impl Default for Scene {
             stop_after_turn_deg: None,
             output: OutputSpec::default(),
             expect: Expectations::default(),
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct DrivelineSpec {
-    pub kind: DrivelineKind,
-    pub params: DrivelineParams,
-}
-
-impl Default for DrivelineSpec {
-    fn default() -> Self {
-        Self {
-            kind: DrivelineKind::RavTvd,
-            params: DrivelineParams::default(),
         }
     }
 }

@@ -95,9 +95,9 @@ pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
         positive(&format!("vehicle.suspension.{name}"), x)?;
     }
 
-    s.driveline.params.validate().map_err(|e| {
+    s.driveline.validate().map_err(|e| {
         FieldError::new(
-            format!("driveline.params.{}", e.field),
+            format!("driveline.{}", e.field),
             format!("{} is out of range", e.value),
             e.allowed,
         )

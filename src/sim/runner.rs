@@ -36,12 +36,7 @@ pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
         Some(f) => TireModel::from_tir_file(std::path::Path::new(f))?,
     };
     tire.coefficients.lky *= scene.tire.cornering_stiffness_scale;
-    Ok(Car::new(
-        &scene.vehicle,
-        scene.driveline.kind,
-        &scene.driveline.params,
-        tire,
-    )?)
+    Ok(Car::new(&scene.vehicle, &scene.driveline, tire)?)
 }
 
 /// Builds the headless app for a scene (not yet updated).
@@ -116,7 +111,7 @@ pub fn run_scene_with(
     let status = world.resource::<SimStatus>().clone();
     let summary = metrics::summarize(
         scene,
-        scene.driveline.kind.code(),
+        scene.driveline.kind().code(),
         &telemetry,
         &status,
         wall,

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::driveline::solve::LinearLoad;
-use crate::driveline::{Driveline, DrivelineKind, DrivelineParams};
+use crate::driveline::{Driveline, DrivelineSpec, PAPER_WHEEL_INERTIA_KGM2};
 use crate::plot::{Panel, Series, save_panels};
 
 /// Table 2 loads.
@@ -44,7 +44,8 @@ fn torques(d: &Driveline, brake_shaft: usize, brake_on: bool) -> Vec<f64> {
 
 /// Runs one case: `brake` is 0 (B1, the small sun) or 1 (B2, the carrier).
 pub fn run_case(brake: usize) -> Fig5Case {
-    let mut d = Driveline::build(DrivelineKind::RavTvd, &DrivelineParams::default())
+    let mut d = DrivelineSpec::default()
+        .build(PAPER_WHEEL_INERTIA_KGM2)
         .expect("the paper's Table 2 parameters are valid");
     let idx: Vec<usize> = SHAFTS
         .iter()

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::vehicle_runs::{FULL_FORCE_N, actuate, base_scene, run_plan, trajectory};
-use crate::driveline::DrivelineKind;
+use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::plot::{Panel, save_panels};
 use crate::scene::schema::Scene;
 use crate::sim::runner::RunResult;
@@ -69,7 +69,10 @@ fn scene(p: Parameter, pct: i32, brake: usize) -> Scene {
         Y_AT_S,
     );
     s.output.y_at_s = vec![Y_AT_S];
-    let rav = &mut s.driveline.params.rav;
+    let DrivelineSpec::RavTvd(rav_tvd) = &mut s.driveline else {
+        unreachable!("base_scene was given Rav-TVD")
+    };
+    let rav = &mut rav_tvd.ratios;
     let mut force = FULL_FORCE_N;
     match p {
         Parameter::ISl => rav.i_sl *= f,

@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::driveline::DrivelineKind;
+use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::plot::Series;
 use crate::scene::schema::{Scene, Schedule};
 use crate::sim::runner::{RunResult, run_scene};
@@ -20,7 +20,7 @@ pub fn base_scene(name: String, kind: DrivelineKind, duration_s: f64) -> Scene {
         duration_s,
         ..Scene::default()
     };
-    s.driveline.kind = kind;
+    s.driveline = DrivelineSpec::default_for(kind);
     s.output.sample_every_s = if duration_s > 60.0 { 0.05 } else { 0.02 };
     s
 }

@@ -6,7 +6,7 @@ use bevy::prelude::*;
 use super::geometry::{Corner, corners};
 use super::params::VehicleParams;
 use crate::driveline::params::ParamError;
-use crate::driveline::{Driveline, DrivelineKind, DrivelineParams, ShaftId};
+use crate::driveline::{Driveline, DrivelineSpec, ShaftId};
 use crate::tire::{ContactForces, TireModel, TireState};
 
 /// Where a wheel touches the pad this tick (world frame, Bevy axes).
@@ -53,17 +53,15 @@ pub struct Car {
 }
 
 impl Car {
+    /// The car of a vehicle, a driveline (its wheel shafts get the vehicle's wheel inertia) and a
+    /// tire model.
     pub fn new(
         params: &VehicleParams,
-        kind: DrivelineKind,
-        driveline_params: &DrivelineParams,
+        driveline: &DrivelineSpec,
         tire: TireModel,
     ) -> Result<Self, ParamError> {
-        let dl_params = DrivelineParams {
-            wheel_inertia_kgm2: params.wheel_inertia_kgm2,
-            ..driveline_params.clone()
-        };
-        let mut driveline = Driveline::build(kind, &dl_params)?
+        let mut driveline = driveline
+            .build(params.wheel_inertia_kgm2)?
             .with_powertrain(params.powertrain_inertia_kgm2, params.final_drive_ratio)?;
         let fl = driveline.add_free_shaft("fl", params.wheel_inertia_kgm2)?;
         let fr = driveline.add_free_shaft("fr", params.wheel_inertia_kgm2)?;
