@@ -213,35 +213,12 @@ impl Replay {
         let bad_header =
             |e: serde_json::Error| r.error(header_at, format!("the header is not valid: {e}"));
         // Formats 1 and 2 hold the old driveline form: converted in the JSON before it is read.
-        let mut json: serde_json::Value =
-            serde_json::from_slice(header_bytes).map_err(bad_header)?;
-        if version < 3 {
-            let scenes: Vec<&mut serde_json::Value> = match json.get_mut("segments") {
-                Some(serde_json::Value::Array(segs)) => segs
-                    .iter_mut()
-                    .filter_map(|seg| seg.get_mut("scene"))
-                    .collect(),
-                _ => json.get_mut("scene").into_iter().collect(),
-            };
-            for scene in scenes {
-                crate::scene::upgrade_old_drivelines(scene)
-                    .map_err(|e| r.error(header_at, format!("the header is not valid: {e}")))?;
-            }
-        }
-        let header = if version == 1 {
-            let v1: HeaderV1 = serde_json::from_value(json).map_err(bad_header)?;
-            HeaderV2 {
-                tool_version: v1.tool_version,
-                sample_every_ticks: v1.sample_every_ticks,
-                segments: vec![SegmentHeader {
-                    scene: v1.scene,
-                    cause: RunCause::Start,
-                    play_from_tick: 0,
-                    end_tick: None,
-                }],
-            }
+        // (Format 3 is read from the bytes: a JSON value would lose the order of the keys, and
+        // the driveline's `kind` comes first.)
+        let header = if version >= 3 {
+            serde_json::from_slice(header_bytes).map_err(bad_header)?
         } else {
-            serde_json::from_value(json).map_err(bad_header)?
+            Self::old_header(version, header_bytes).map_err(|e| r.error(header_at, e))?
         };
         if header.segments.is_empty() {
             return Err(r.error(
@@ -265,6 +242,39 @@ impl Replay {
             tool_version: header.tool_version,
             sample_every_ticks: header.sample_every_ticks,
             segments,
+        })
+    }
+
+    /// The header of a format 1 or 2 file: the old driveline form made readable first (see
+    /// `scene::upgrade_old_drivelines`), then a format 1 header made one segment.
+    fn old_header(version: u32, bytes: &[u8]) -> Result<HeaderV2, String> {
+        let bad = |e: String| format!("the header is not valid: {e}");
+        let mut json: serde_json::Value =
+            serde_json::from_slice(bytes).map_err(|e| bad(e.to_string()))?;
+        let scenes: Vec<&mut serde_json::Value> = match json.get_mut("segments") {
+            Some(serde_json::Value::Array(segs)) => segs
+                .iter_mut()
+                .filter_map(|seg| seg.get_mut("scene"))
+                .collect(),
+            _ => json.get_mut("scene").into_iter().collect(),
+        };
+        for scene in scenes {
+            crate::scene::upgrade_old_drivelines(scene).map_err(bad)?;
+        }
+        Ok(if version == 1 {
+            let v1: HeaderV1 = serde_json::from_value(json).map_err(|e| bad(e.to_string()))?;
+            HeaderV2 {
+                tool_version: v1.tool_version,
+                sample_every_ticks: v1.sample_every_ticks,
+                segments: vec![SegmentHeader {
+                    scene: v1.scene,
+                    cause: RunCause::Start,
+                    play_from_tick: 0,
+                    end_tick: None,
+                }],
+            }
+        } else {
+            serde_json::from_value(json).map_err(|e| bad(e.to_string()))?
         })
     }
 

@@ -188,8 +188,8 @@ impl OldParams {
     }
 }
 
-/// Rewrites the old-form driveline of a scene held as JSON (a replay header of format 1 or 2) to
-/// the new form. Old fields the kind never read are dropped: they had no effect on the recorded run,
+/// Makes the old-form driveline of a scene held as JSON (a replay header of format 1 or 2)
+/// readable: old fields the kind never read are set to their defaults: they had no effect on the recorded run,
 /// so the replay still re-simulates bit for bit.
 pub fn upgrade_old_drivelines(scene: &mut serde_json::Value) -> Result<(), String> {
     let Some(d) = scene.get_mut("driveline") else {
@@ -203,7 +203,11 @@ pub fn upgrade_old_drivelines(scene: &mut serde_json::Value) -> Result<(), Strin
         Some(k) => serde_json::from_value(k.clone()).map_err(|e| e.to_string())?,
         None => DrivelineKind::RavTvd,
     };
-    *d = serde_json::to_value(old.convert(kind, false)?).map_err(|e| e.to_string())?;
+    // Still the old form (a JSON object's keys lose their order here, and the old form needs
+    // none), with the unread fields at their defaults, so the strict reader takes it.
+    let spec = old.convert(kind, false)?;
+    let params = OldParams::from_spec(&spec, OldParams::default().wheel_inertia_kgm2);
+    d[OLD_PARAMS] = serde_json::to_value(params).map_err(|e| e.to_string())?;
     Ok(())
 }
 
