@@ -211,6 +211,23 @@ pub fn upgrade_old_drivelines(scene: &mut serde_json::Value) -> Result<(), Strin
     Ok(())
 }
 
+/// Where a driveline field of the new form is written in the old form (`driveline.config` was
+/// `driveline.params.rav_config`), so an error about it points at the text.
+pub(super) fn old_path(field: &str) -> Option<String> {
+    let rest = field.strip_prefix(DRIVELINE_FIELD)?.strip_prefix('.')?;
+    let (head, tail) = rest.split_once('.').map_or((rest, ""), |(h, t)| (h, t));
+    let old = match head {
+        "config" => "rav_config",
+        "ratios" => "rav",
+        "ratio_fast" => "spc_ratio_fast",
+        "ratio_slow" => "spc_ratio_slow",
+        "ring_sun_ratio" => "stc_ring_sun_ratio",
+        other => other,
+    };
+    let dot = if tail.is_empty() { "" } else { "." };
+    Some(format!("{DRIVELINE_FIELD}.{OLD_PARAMS}.{old}{dot}{tail}"))
+}
+
 /// A field name, read as the derived structs read theirs (an identifier).
 struct Key(String);
 

@@ -5,7 +5,7 @@
 use std::borrow::Cow;
 use std::path::Path;
 
-use super::driveline::{DRIVELINE_FIELD, TAG};
+use super::driveline::{DRIVELINE_FIELD, TAG, old_path};
 use super::hints::{dashed_kinds, enum_what, hint_for_code, hint_for_path};
 use super::load::{FILE_FIELD, SceneError};
 use super::validate::FieldError;
@@ -333,7 +333,11 @@ impl<'a> Lexed<'a> {
     /// Places a semantic error at the field's name in the text; a field not in the text (a default)
     /// is placed at its nearest written ancestor, or 1:1.
     pub(super) fn field_error(&self, e: FieldError, path: &Path) -> SceneError {
-        let found = self.fields.iter().find(|f| f.path == e.field);
+        let found = self.fields.iter().find(|f| f.path == e.field).or_else(|| {
+            // A driveline written in the old form: the field is where its old name is.
+            let old = old_path(&e.field)?;
+            self.fields.iter().find(|f| f.path == old)
+        });
         let (pos, default) = match found {
             Some(f) => (f.pos, false),
             None => {
@@ -341,7 +345,12 @@ impl<'a> Lexed<'a> {
                 let mut pos = Pos { line: 1, col: 1 };
                 while let Some((head, _)) = anc.rsplit_once('.') {
                     anc = head;
-                    if let Some(f) = self.fields.iter().find(|f| f.path == anc) {
+                    let old = old_path(anc);
+                    if let Some(f) = self
+                        .fields
+                        .iter()
+                        .find(|f| f.path == anc || old.as_deref() == Some(f.path.as_str()))
+                    {
                         pos = f.pos;
                         break;
                     }

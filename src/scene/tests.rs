@@ -452,6 +452,15 @@ fn the_old_driveline_form_still_loads_or_says_how_to_write_it_now() {
         "{e}"
     );
     // Errors inside the old form still point at the field as written.
+    let e = err(
+        "(\n  driveline: (\n    kind: Rav-TVD,\n    params: (\n      rav_config: 13,\n    ),\n  ),\n)",
+    );
+    assert_at(&e, 5, 7, "driveline.config");
+    assert!(!e.message.contains("(default)"), "{e}");
+    let e = err("(driveline: (params: (rav: (i_sl: 2.5, i_ss: 2.0))))");
+    assert_at(&e, 1, 40, "driveline.ratios.i_ss");
+    let e = err("(driveline: (kind: SPC-TVD, params: (\n  actuator: (mu_kinetic: 0.2),\n)))");
+    assert_at(&e, 2, 3, "driveline.actuator.mu_static");
     let e = err("(driveline: (params: (rav_config: 300)))");
     assert_at(&e, 1, 35, "driveline.params.rav_config");
     let e = err("(driveline: (params: (rav_confi: 3)))");
