@@ -16,6 +16,8 @@ pub mod schema;
 mod validate;
 
 #[cfg(test)]
+mod driveline_tests;
+#[cfg(test)]
 mod tests;
 
 pub use driveline::upgrade_old_drivelines;
