@@ -7,7 +7,7 @@ use super::finite::check_finite;
 use super::load::allowed_suffix;
 use super::schema::{Scene, Schedule};
 
-/// A semantic problem with one field of a parsed scene (no position: see [`SceneError`]).
+/// A semantic problem with one field of a parsed scene (no position: see [`SceneError`](super::SceneError)).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FieldError {
     /// Dotted path, e.g. `vehicle.suspension.spring_npm`.
