@@ -75,6 +75,42 @@ fn crate_paths(text: &str) -> Vec<(usize, String)> {
     out
 }
 
+/// How many `super::` lead from this file's module to the crate root (`src/sim/plugin.rs`: 2,
+/// `src/sim/mod.rs` and `src/files.rs`: 1).
+fn module_depth(src: &Path, file: &Path) -> usize {
+    let rel = file.strip_prefix(src).unwrap();
+    let n = rel.components().count();
+    if rel.file_name().is_some_and(|f| f == "mod.rs") {
+        n - 1
+    } else {
+        n
+    }
+}
+
+/// Every `super::super::...::name` in the text: its line, how many `super::` and the name after.
+fn super_paths(text: &str) -> Vec<(usize, usize, String)> {
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(i) = rest.find("super::") {
+            let mut after = &rest[i..];
+            let mut supers = 0;
+            while let Some(r) = after.strip_prefix("super::") {
+                supers += 1;
+                after = r;
+            }
+            let name: String = after
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            out.push((n + 1, supers, name));
+            rest = after;
+        }
+    }
+    out
+}
+
 #[test]
 fn layers_import_only_downward() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -95,11 +131,14 @@ fn layers_import_only_downward() {
             continue;
         };
         let text = std::fs::read_to_string(file).unwrap();
-        // `super::super::gui` climbs to the crate root and down again: the same import.
-        for top in LAYERS.iter().flat_map(|l| l.iter()) {
-            if *top != module && text.contains(&format!("super::{top}::")) {
+        // `super::super::gui` from `src/sim/plugin.rs` climbs to the crate root and down again:
+        // the same import. A chain of `super::` reaches the root once it is as long as the file's
+        // module depth (inline modules only make it deeper, so this never flags too much).
+        let depth = module_depth(&src, file);
+        for (line, supers, target) in super_paths(&text) {
+            if supers >= depth && target != module && layer_of(&target).is_some() {
                 wrong.push(format!(
-                    "{}: reaches `{top}` through super::",
+                    "{}:{line}: `{module}` reaches `{target}` through super::",
                     file.display()
                 ));
             }

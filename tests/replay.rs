@@ -29,15 +29,12 @@ fn small_scene() -> Scene {
 }
 
 fn small_replay_bytes() -> Vec<u8> {
-    record_scene(&small_scene(), Path::new("."))
-        .unwrap()
-        .1
-        .to_bytes()
+    record_scene(&small_scene()).unwrap().1.to_bytes()
 }
 
 #[test]
 fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
-    let (result, replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
+    let (result, replay) = record_scene(&small_scene()).unwrap();
     assert_eq!(replay.segments.len(), 1);
     let seg = &replay.segments[0];
     assert!(seg.commands.len() >= 3, "{:?}", seg.commands);
@@ -58,7 +55,7 @@ fn a_recorded_run_re_simulates_bit_for_bit_and_round_trips_through_bytes() {
 
 #[test]
 fn a_changed_physics_is_caught_with_time_quantity_and_size() {
-    let (_, mut replay) = record_scene(&small_scene(), Path::new(".")).unwrap();
+    let (_, mut replay) = record_scene(&small_scene()).unwrap();
     let samples: Vec<_> = resimulate(&replay)
         .unwrap()
         .into_iter()
@@ -185,7 +182,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
 
     let mut first = small_scene();
     first.duration_s = 60.0;
-    let mut app = headless_app(&first, build_car(&first, Path::new(".")).unwrap(), |app| {
+    let mut app = headless_app(&first, build_car(&first).unwrap(), |app| {
         app.add_plugins(ReplayPlugin)
             .insert_resource(Recording::new(20));
     });
@@ -205,16 +202,16 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
     drive(&mut app, 40.0, 3.0, 7200.0, 7);
     app.world_mut().write_message(Restart::new(
         first.clone(),
-        build_car(&first, Path::new(".")).unwrap(),
+        build_car(&first).unwrap(),
         RunCause::Reset,
     ));
     app.update();
     drive(&mut app, 30.0, -2.0, 0.0, 9);
     let mut second = first.clone();
-    second.driveline.kind = DrivelineKind::SpcTvd;
+    second.driveline = tvdsim::driveline::DrivelineSpec::default_for(DrivelineKind::SpcTvd);
     app.world_mut().write_message(Restart::new(
         second.clone(),
-        build_car(&second, Path::new(".")).unwrap(),
+        build_car(&second).unwrap(),
         RunCause::Settings,
     ));
     app.update();
@@ -271,7 +268,7 @@ fn a_ten_minute_drive_is_a_few_megabytes() {
 
     let mut s = small_scene();
     s.duration_s = 900.0;
-    let mut app = headless_app(&s, build_car(&s, Path::new(".")).unwrap(), |app| {
+    let mut app = headless_app(&s, build_car(&s).unwrap(), |app| {
         app.add_plugins(ReplayPlugin)
             .insert_resource(Recording::new(20))
             .insert_resource(CommandSource::Driver);

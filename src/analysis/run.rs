@@ -1,7 +1,5 @@
 //! A scene run to its end and summarised: what `tvdsim run`, the checks and the studies use.
 
-use std::path::Path;
-
 use bevy::prelude::*;
 
 use super::metrics::summarize;
@@ -24,27 +22,22 @@ pub struct RunResult {
 }
 
 /// Runs a scene to its end. `progress` is called with the fraction done after every update.
-pub fn run_scene(
-    scene: &Scene,
-    scene_dir: &Path,
-    progress: impl FnMut(f64),
-) -> anyhow::Result<RunResult> {
-    run_scene_with(scene, scene_dir, progress, |_| {}).map(|(r, _)| r)
+pub fn run_scene(scene: &Scene, progress: impl FnMut(f64)) -> anyhow::Result<RunResult> {
+    run_scene_with(scene, progress, |_| {}).map(|(r, _)| r)
 }
 
 /// Like [`run_scene`], with `setup` adding plugins and resources to the app first (a recorder, a
 /// replay feed), and the finished app returned so they can be read back.
 pub fn run_scene_with(
     scene: &Scene,
-    scene_dir: &Path,
     progress: impl FnMut(f64),
     setup: impl FnOnce(&mut App),
 ) -> anyhow::Result<(RunResult, App)> {
-    let car = build_car(scene, scene_dir)?;
+    let car = build_car(scene)?;
     let run = run_to_end(scene, car, progress, setup);
     let summary = summarize(
         scene,
-        scene.driveline.kind.code(),
+        scene.driveline.kind().code(),
         &run.telemetry,
         &run.status,
         run.wall_time_s,

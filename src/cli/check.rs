@@ -10,7 +10,7 @@ use crate::check::{self as expect, SuiteCase, junit_xml};
 /// `Ok` only if every expectation of every scene holds (a scene that cannot run counts as failed).
 pub(super) fn run(args: &CheckArgs) -> Result<(), Exit> {
     let scenes = load_scenes(&args.scenes)?;
-    let results = run_all(&args.scenes, scenes, args.quiet);
+    let results = run_all(scenes, args.quiet);
     let mut cases = Vec::new();
     let mut all_ok = true;
     for (path, r) in args.scenes.iter().zip(results) {

@@ -6,7 +6,7 @@ use std::path::Path;
 use super::Exit;
 use super::args::RunArgs;
 use super::output::{format_summary, json_line, write_run_outputs};
-use super::scenes::{load_scenes, scene_dir};
+use super::scenes::load_scenes;
 
 /// Records `args.scenes` (exactly one) into `file`; both refusals (more scenes, an existing file)
 /// come before anything runs.
@@ -25,7 +25,7 @@ pub(super) fn run(args: &RunArgs, file: &Path) -> Result<(), Exit> {
         )));
     }
     let scene = load_scenes(std::slice::from_ref(path))?.remove(0);
-    let (result, replay) = crate::replay::record_scene(&scene, &scene_dir(path))?;
+    let (result, replay) = crate::replay::record_scene(&scene)?;
     write_run_outputs(&result, &args.out)?;
     replay
         .write_new(file)

@@ -14,7 +14,7 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Exit> {
         return super::record::run(args, file);
     }
     let scenes = load_scenes(&args.scenes)?;
-    let results = run_all(&args.scenes, scenes, args.quiet || args.json);
+    let results = run_all(scenes, args.quiet || args.json);
     let mut failed = None;
     for (path, r) in args.scenes.iter().zip(results) {
         let r = match r {

@@ -8,9 +8,9 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use super::file_browser::FileBrowser;
 use super::input::Manual;
-use crate::driveline::DrivelineKind;
 use crate::driveline::configs::{RavConfig, analyse};
 use crate::driveline::gearsets::RavRatios;
+use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::scene::Scene;
 use crate::sim::CommandSource;
 use crate::sim::build_car;
@@ -21,7 +21,6 @@ use crate::vehicle::DriveCommand;
 #[derive(Resource, Debug, Clone)]
 pub struct Editor {
     pub scene: Scene,
-    pub scene_dir: PathBuf,
     pub scene_path: String,
     pub message: String,
     pub browser: FileBrowser,
@@ -35,7 +34,6 @@ pub fn plugin(app: &mut App) {
 fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
     commands.insert_resource(Editor {
         scene: settings.scene.clone(),
-        scene_dir: PathBuf::from("."),
         scene_path: String::new(),
         message: String::new(),
         browser: FileBrowser::new(
@@ -51,17 +49,13 @@ fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
 
 /// Builds the car for the edited scene and restarts, or says why it cannot.
 fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunCause) {
-    if let Err(e) = crate::scene::load::validate_scene(&editor.scene) {
+    if let Err(e) = crate::scene::validate_scene(&editor.scene) {
         editor.message = e.to_string();
         return;
     }
-    match build_car(&editor.scene, &editor.scene_dir) {
+    match build_car(&editor.scene) {
         Ok(car) => {
-            restarts.write(Restart::new(
-                editor.scene.with_files_from(&editor.scene_dir),
-                car,
-                cause,
-            ));
+            restarts.write(Restart::new(editor.scene.clone(), car, cause));
             editor.message = format!("restarted: {}", editor.scene.name);
         }
         Err(e) => editor.message = format!("{e:#}"),
@@ -84,35 +78,38 @@ fn control_panel(
             let ed = &mut *editor;
             ui.horizontal(|ui| {
                 ui.label("driveline");
-                let kind = &mut ed.scene.driveline.kind;
+                let mut kind = ed.scene.driveline.kind();
                 egui::ComboBox::from_id_salt("driveline")
                     .selected_text(kind.code())
                     .show_ui(ui, |ui| {
                         for k in DrivelineKind::ALL {
-                            ui.selectable_value(kind, k, k.code());
+                            ui.selectable_value(&mut kind, k, k.code());
                         }
                     });
+                // Another kind starts from that kind's own defaults.
+                if kind != ed.scene.driveline.kind() {
+                    ed.scene.driveline = DrivelineSpec::default_for(kind);
+                }
             });
-            let params = &mut ed.scene.driveline.params;
-            if ed.scene.driveline.kind == DrivelineKind::RavTvd {
+            if let DrivelineSpec::RavTvd(params) = &mut ed.scene.driveline {
                 ui.horizontal(|ui| {
                     ui.label("i_sl");
                     ui.add(
-                        egui::DragValue::new(&mut params.rav.i_sl)
+                        egui::DragValue::new(&mut params.ratios.i_sl)
                             .speed(0.01)
                             .range(1.01..=5.0),
                     );
                     ui.label("i_ss");
                     ui.add(
-                        egui::DragValue::new(&mut params.rav.i_ss)
+                        egui::DragValue::new(&mut params.ratios.i_ss)
                             .speed(0.01)
                             .range(1.02..=8.0),
                     );
                 });
-                match RavRatios::new(params.rav.i_sl, params.rav.i_ss) {
+                match RavRatios::new(params.ratios.i_sl, params.ratios.i_ss) {
                     Ok(ratios) => {
                         egui::ComboBox::from_id_salt("config")
-                            .selected_text(format!("configuration {}", params.rav_config))
+                            .selected_text(format!("configuration {}", params.config))
                             .show_ui(ui, |ui| {
                                 for c in RavConfig::all() {
                                     let a = analyse(c, &ratios);
@@ -125,11 +122,11 @@ fn control_panel(
                                         c.b2,
                                         if a.feasible { "TVD" } else { "not a TVD" }
                                     );
-                                    ui.selectable_value(&mut params.rav_config, c.no, text)
+                                    ui.selectable_value(&mut params.config, c.no, text)
                                         .on_hover_text(a.reason());
                                 }
                             });
-                        if let Ok(c) = RavConfig::table1(params.rav_config) {
+                        if let Ok(c) = RavConfig::table1(params.config) {
                             let a = analyse(c, &ratios);
                             ui.label(format!(
                                 "{}: {}",
@@ -208,10 +205,9 @@ fn control_panel(
 /// Loads the scene file named in the editor and restarts on it, or says what is wrong with it.
 fn load(editor: &mut Editor, restarts: &mut MessageWriter<Restart>) {
     let path = Path::new(&editor.scene_path).to_path_buf();
-    match crate::scene::load::load_scene(&path) {
+    match crate::scene::load_scene(&path) {
         Ok(scene) => {
             editor.scene = scene;
-            editor.scene_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
             apply(editor, restarts, RunCause::Scene);
         }
         Err(e) => editor.message = e.to_string(),

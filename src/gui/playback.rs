@@ -196,7 +196,7 @@ fn start_segment(
     commands: &mut Commands,
 ) {
     let seg = &pb.replay.segments[k];
-    let car = match build_car(&seg.header.scene, std::path::Path::new(".")) {
+    let car = match build_car(&seg.header.scene) {
         Ok(car) => car,
         Err(e) => {
             pb.message = format!("segment {}: {e:#}", k + 1);
@@ -403,7 +403,7 @@ fn timeline_panel(
                 pb.segment + 1,
                 pb.replay.segments.len(),
                 seg.header.cause.describe(),
-                seg.header.scene.driveline.kind.code()
+                seg.header.scene.driveline.kind().code()
             ));
             ui.horizontal(|ui| {
                 let playing = !time.is_paused() || pb.resume_after_seek;

@@ -1,7 +1,25 @@
 //! Scene files (`scenes/*.ron`): the schema, and loading with exact error positions.
+//!
+//! The reader is split by concern: [`load`](load_scene) is the API, `validate` the semantic
+//! ranges, `finite` the walk that finds non-finite numbers, `positions` the light RON lexer that
+//! places every error at its file:line:col and field, `hints` what a field allows, `driveline`
+//! the driveline's kind-first syntax and its old form.
 
-pub mod load;
+mod driveline;
+mod finite;
+mod hints;
+mod load;
+mod positions;
 pub mod schema;
+mod validate;
 
-pub use load::{SceneError, load_scene, parse_scene};
-pub use schema::{Expectations, Maneuver, Outcome, Scene, Schedule};
+#[cfg(test)]
+mod driveline_tests;
+#[cfg(test)]
+mod tests;
+
+pub use driveline::upgrade_old_drivelines;
+pub use hints::{driveline_kinds, outcomes};
+pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
+pub use schema::{Expectations, Interpolation, Maneuver, Outcome, Scene, Schedule};
+pub use validate::{FieldError, validate_scene};

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::driveline::{DrivelineKind, DrivelineParams};
+use crate::driveline::DrivelineSpec;
 use crate::vehicle::VehicleParams;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,20 +25,6 @@ pub struct Scene {
     pub expect: Expectations,
 }
 
-impl Scene {
-    /// The scene with file references (the tire file) taken relative to `dir`, so it means the
-    /// same from any working directory: a replay keeps the scene and re-simulates it elsewhere.
-    pub fn with_files_from(&self, dir: &std::path::Path) -> Scene {
-        let mut s = self.clone();
-        if let Some(f) = &s.tire.file
-            && std::path::Path::new(f).is_relative()
-        {
-            s.tire.file = Some(dir.join(f).display().to_string());
-        }
-        s
-    }
-}
-
 impl Default for Scene {
     fn default() -> Self {
         Self {
@@ -53,22 +39,6 @@ impl Default for Scene {
             stop_after_turn_deg: None,
             output: OutputSpec::default(),
             expect: Expectations::default(),
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct DrivelineSpec {
-    pub kind: DrivelineKind,
-    pub params: DrivelineParams,
-}
-
-impl Default for DrivelineSpec {
-    fn default() -> Self {
-        Self {
-            kind: DrivelineKind::RavTvd,
-            params: DrivelineParams::default(),
         }
     }
 }
@@ -219,6 +189,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// The name a scene writes (the serde name).
     pub fn label(self) -> &'static str {
         match self {
             Outcome::Straight => "straight",

@@ -174,7 +174,7 @@ mod tests {
     /// Runs a few updates of a headless app whose `Command` hook has both writers, ordered or not.
     fn run_with_two_writers(ordered: bool) -> std::thread::Result<()> {
         let scene = Scene::default();
-        let car = build_car(&scene, std::path::Path::new(".")).unwrap();
+        let car = build_car(&scene).unwrap();
         let mut app = headless_app(&scene, car, |app| {
             if ordered {
                 app.add_systems(

@@ -1,7 +1,6 @@
 //! The headless runner: one Bevy App with MinimalPlugins (no window, no GPU) per scene, stepped as
 //! fast as the machine allows.
 
-use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use bevy::app::ScheduleRunnerPlugin;
@@ -21,22 +20,15 @@ use crate::vehicle::Car;
 /// overhead out of the physics cost, and stays under `Time<Virtual>`'s 250 ms clamp.
 const CHUNK: Duration = Duration::from_millis(100);
 
-/// Resolves the scene's tire (built-in set or a .tir file relative to the scene) and builds the car.
-pub fn build_car(scene: &Scene, scene_dir: &Path) -> anyhow::Result<Car> {
+/// Builds the car of a scene: its tire (the built-in set, or the .tir file, already resolved by
+/// [`crate::scene::load_scene`] against the scene file's folder), vehicle and driveline.
+pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
     let mut tire = match &scene.tire.file {
         None => TireModel::default(),
-        Some(f) => {
-            let path: PathBuf = scene_dir.join(f);
-            TireModel::from_tir_file(&path)?
-        }
+        Some(f) => TireModel::from_tir_file(std::path::Path::new(f))?,
     };
     tire.coefficients.lky *= scene.tire.cornering_stiffness_scale;
-    Ok(Car::new(
-        &scene.vehicle,
-        scene.driveline.kind,
-        &scene.driveline.params,
-        tire,
-    )?)
+    Ok(Car::new(&scene.vehicle, &scene.driveline, tire)?)
 }
 
 /// Builds the headless app for a scene (not yet updated). `setup` adds to it before it is finished:

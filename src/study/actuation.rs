@@ -46,7 +46,7 @@ pub fn run() -> anyhow::Result<Vec<Case>> {
     Ok(runs
         .into_iter()
         .map(|(_, result)| Case {
-            kind: result.scene.driveline.kind,
+            kind: result.scene.driveline.kind(),
             steer_deg: final_steer_deg(&result.scene),
             actuation: engaged_actuator(&result.scene),
             result,

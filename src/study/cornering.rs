@@ -32,13 +32,13 @@ pub struct CorneringCase {
 /// actuator are read from the scene.
 pub fn run() -> anyhow::Result<Vec<CorneringCase>> {
     let runs = run_plan(CASE_FILES.to_vec(), |file| {
-        let kind = paper_scene(file).driveline.kind;
+        let kind = paper_scene(file).driveline.kind();
         study_scene(file, format!("cornering-{}", kind.code()), DURATION_S)
     })?;
     Ok(runs
         .into_iter()
         .map(|(_, result)| {
-            let kind = result.scene.driveline.kind;
+            let kind = result.scene.driveline.kind();
             CorneringCase {
                 kind,
                 actuation: actuator_label(kind, engaged_actuator(&result.scene)),

@@ -20,12 +20,12 @@ const CASE_FILES: [&str; 2] = ["sa_vs_od_5deg_sa", "sa_vs_od_5deg_od"];
 /// Runs SA and OD, each its scene file for [`DURATION_S`].
 pub fn run() -> anyhow::Result<Vec<(DrivelineKind, RunResult)>> {
     let runs = run_plan(CASE_FILES.to_vec(), |file| {
-        let kind = paper_scene(file).driveline.kind;
+        let kind = paper_scene(file).driveline.kind();
         study_scene(file, format!("sa-od-{}", kind.code()), DURATION_S)
     })?;
     Ok(runs
         .into_iter()
-        .map(|(_, r)| (r.scene.driveline.kind, r))
+        .map(|(_, r)| (r.scene.driveline.kind(), r))
         .collect())
 }
 

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::vehicle_runs::{run_plan, study_scene, trajectory};
 use crate::analysis::RunResult;
+use crate::driveline::DrivelineSpec;
 use crate::plot::{Panel, save_panels};
 use crate::scene::Scene;
 
@@ -70,7 +71,10 @@ fn scene(p: Parameter, pct: i32, brake: usize) -> Scene {
         Y_AT_S,
     );
     s.output.y_at_s = vec![Y_AT_S];
-    let rav = &mut s.driveline.params.rav;
+    let DrivelineSpec::RavTvd(rav_tvd) = &mut s.driveline else {
+        unreachable!("the calibration rows' scenes are Rav-TVD")
+    };
+    let rav = &mut rav_tvd.ratios;
     let m = &mut s.maneuver;
     let force = if brake == 0 {
         &mut m.actuator1_n

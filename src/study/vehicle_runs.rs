@@ -1,8 +1,6 @@
 //! Shared pieces of the paper's vehicle studies: their scenes (from `scenes/paper/`), parallel
 //! runs (one App per worker thread) and trajectory series for the plots.
 
-use std::path::Path;
-
 use rayon::prelude::*;
 
 use super::paper_scenes::paper_scene;
@@ -71,7 +69,7 @@ pub fn run_plan<P: Send>(
 ) -> anyhow::Result<Vec<(P, RunResult)>> {
     plan.into_par_iter()
         .map(|p| {
-            let r = run_scene(&scene_of(&p), Path::new("."), |_| {})?;
+            let r = run_scene(&scene_of(&p), |_| {})?;
             Ok((p, r))
         })
         .collect()

@@ -1,7 +1,5 @@
 //! `tvdsim replay FILE`: playback in the window, with a timeline.
 
-use std::path::Path;
-
 use super::read_replay;
 use crate::cli::Exit;
 use crate::cli::args::PlayArgs;
@@ -24,7 +22,7 @@ pub(super) fn run(args: &PlayArgs) -> Result<(), Exit> {
         )));
     }
     let first = &replay.segments[0].header.scene;
-    let car = crate::sim::build_car(first, Path::new("."))?;
+    let car = crate::sim::build_car(first)?;
     let scene = first.clone();
     window_result(crate::gui::run_window(
         scene,

@@ -1,0 +1,248 @@
+//! The semantic checks of a parsed scene: what the RON types cannot say (every number finite, the
+//! ranges the simulator supports), each problem named by its dotted field path.
+
+use std::fmt;
+
+use super::finite::check_finite;
+use super::load::allowed_suffix;
+use super::schema::{Scene, Schedule};
+
+/// A semantic problem with one field of a parsed scene (no position: see [`SceneError`](super::SceneError)).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldError {
+    /// Dotted path, e.g. `vehicle.suspension.spring_npm`.
+    pub field: String,
+    pub message: String,
+    pub allowed: String,
+}
+
+impl FieldError {
+    pub(super) fn new(
+        field: impl Into<String>,
+        message: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Self {
+            field: field.into(),
+            message: message.into(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "field {}: {}{}",
+            self.field,
+            self.message,
+            allowed_suffix(&self.allowed)
+        )
+    }
+}
+
+impl std::error::Error for FieldError {}
+
+/// A field's dotted path below `root` and a reference to its value, both from the one field
+/// expression: `field!(s.vehicle.mass_kg)` is `("vehicle.mass_kg", &s.vehicle.mass_kg)`, so the name
+/// in an error cannot drift from the field it is about.
+macro_rules! field {
+    ($root:ident . $first:ident $(. $rest:ident)*) => {
+        (
+            concat!(stringify!($first) $(, ".", stringify!($rest))*),
+            &$root.$first $(.$rest)*,
+        )
+    };
+}
+
+/// Checks what the RON types cannot: every number finite, and the ranges the simulator supports.
+/// Returns the first problem found.
+pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
+    check_finite(s)?;
+
+    for (name, &x) in [
+        field!(s.vehicle.mass_kg),
+        field!(s.vehicle.wheelbase_m),
+        field!(s.vehicle.track_m),
+        field!(s.vehicle.wheel_radius_m),
+        field!(s.vehicle.wheel_inertia_kgm2),
+        field!(s.vehicle.powertrain_inertia_kgm2),
+        field!(s.vehicle.final_drive_ratio),
+        field!(s.vehicle.air_density_kgpm3),
+        field!(s.vehicle.frontal_area_m2),
+        field!(s.vehicle.cg_height_m),
+        field!(s.vehicle.roll_inertia_kgm2),
+        field!(s.vehicle.pitch_inertia_kgm2),
+        field!(s.vehicle.yaw_inertia_kgm2),
+        field!(s.vehicle.speed_gain_nm_per_mps),
+        field!(s.vehicle.max_drive_torque_nm),
+        field!(s.tire.cornering_stiffness_scale),
+    ] {
+        positive(name, x)?;
+    }
+    for (name, &x) in [
+        field!(s.vehicle.rolling_resistance),
+        field!(s.vehicle.drag_coefficient),
+    ] {
+        non_negative(name, x)?;
+    }
+    let v = &s.vehicle;
+    let (name, &x) = field!(s.vehicle.cg_to_front_axle_m);
+    range(
+        name,
+        x,
+        x > 0.0 && x < v.wheelbase_m,
+        format!("0 < cg_to_front_axle_m < wheelbase_m = {}", v.wheelbase_m),
+    )?;
+    for (name, &x) in [
+        field!(s.vehicle.suspension.spring_npm),
+        field!(s.vehicle.suspension.damper_nspm),
+        field!(s.vehicle.suspension.free_length_m),
+        field!(s.vehicle.suspension.travel_m),
+    ] {
+        positive(name, x)?;
+    }
+
+    let (name, d) = field!(s.driveline);
+    d.validate().map_err(|e| {
+        FieldError::new(
+            format!("{name}.{}", e.field),
+            format!("{} is out of range", e.value),
+            e.allowed,
+        )
+    })?;
+
+    let (name, &x) = field!(s.duration_s);
+    range(name, x, x > 0.0 && x <= 3600.0, "0 < duration_s <= 3600 s")?;
+    let (name, &x) = field!(s.step_s);
+    range(
+        name,
+        x,
+        (1e-4..=0.01).contains(&x),
+        "0.0001 <= step_s <= 0.01 s",
+    )?;
+    if let (name, &Some(turn)) = field!(s.stop_after_turn_deg) {
+        range(
+            name,
+            turn,
+            turn > 0.0,
+            "a heading change > 0 degrees, or None",
+        )?;
+    }
+
+    let (name, &x) = field!(s.maneuver.launch_s);
+    range(name, x, x >= 0.0, "launch_s >= 0 s")?;
+    schedule(field!(s.maneuver.target_speed_kmh), 0.0, 250.0, "km/h")?;
+    schedule(field!(s.maneuver.steer_deg), -45.0, 45.0, "degrees")?;
+    schedule(field!(s.maneuver.actuator1_n), 0.0, 50_000.0, "N")?;
+    schedule(field!(s.maneuver.actuator2_n), 0.0, 50_000.0, "N")?;
+
+    let (name, &x) = field!(s.output.sample_every_s);
+    range(
+        name,
+        x,
+        x >= s.step_s,
+        format!("sample_every_s >= step_s = {} s", s.step_s),
+    )?;
+    let (name, times) = field!(s.output.y_at_s);
+    for (k, &t) in times.iter().enumerate() {
+        if t.is_nan() || t < 0.0 {
+            return Err(FieldError::new(
+                name,
+                format!("element [{k}] = {t} is out of range"),
+                "times >= 0 s",
+            ));
+        }
+    }
+    if let (name, &Some(t)) = field!(s.output.steady_from_s) {
+        range(name, t, t >= 0.0, "a time >= 0 s, or None")?;
+    }
+
+    let (name, y_at) = field!(s.expect.y_at);
+    for (k, &(t, lo, hi)) in y_at.iter().enumerate() {
+        if t.is_nan() || t < 0.0 {
+            return Err(FieldError::new(
+                name,
+                format!("element [{k}] has time {t} s, out of range"),
+                "(t_s, min_m, max_m) with t_s >= 0",
+            ));
+        }
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(FieldError::new(
+                name,
+                format!("element [{k}] has min {lo} > max {hi}"),
+                "(t_s, min_m, max_m) with min_m <= max_m",
+            ));
+        }
+    }
+    min_max(field!(s.expect.radius_m))?;
+    min_max(field!(s.expect.final_speed_kmh))?;
+    if let (name, &Some(a)) = field!(s.expect.max_lateral_accel_mps2) {
+        range(name, a, a >= 0.0, "a limit >= 0 m/s^2, or None")?;
+    }
+    Ok(())
+}
+
+fn range(field: &str, v: f64, ok: bool, allowed: impl Into<String>) -> Result<(), FieldError> {
+    if ok && v.is_finite() {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            format!("{v} is out of range"),
+            allowed,
+        ))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), FieldError> {
+    range(field, v, v > 0.0, "a finite number > 0")
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), FieldError> {
+    range(field, v, v >= 0.0, "a finite number >= 0")
+}
+
+fn min_max((field, v): (&str, &Option<(f64, f64)>)) -> Result<(), FieldError> {
+    match *v {
+        Some((lo, hi)) if lo.is_nan() || hi.is_nan() || lo > hi => Err(FieldError::new(
+            field,
+            format!("min {lo} > max {hi}"),
+            "(min, max) with min <= max, or None",
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn schedule((field, s): (&str, &Schedule), lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
+    let allowed = format!("values in [{lo}, {hi}] {unit}");
+    let (initial, &x) = field!(s.initial);
+    range(
+        &format!("{field}.{initial}"),
+        x,
+        (lo..=hi).contains(&x),
+        allowed.as_str(),
+    )?;
+    let points = format!("{field}.{}", field!(s.points).0);
+    for (k, &(t, v)) in s.points.iter().enumerate() {
+        if k > 0 && t < s.points[k - 1].0 {
+            return Err(FieldError::new(
+                points,
+                format!(
+                    "point [{k}] at t = {t} s comes after t = {} s: times decrease",
+                    s.points[k - 1].0
+                ),
+                "(t_s, value) pairs with non-decreasing times",
+            ));
+        }
+        if !(lo..=hi).contains(&v) {
+            return Err(FieldError::new(
+                points,
+                format!("point [{k}] has value {v}, out of range"),
+                allowed,
+            ));
+        }
+    }
+    Ok(())
+}
