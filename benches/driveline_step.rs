@@ -1,7 +1,7 @@
 //! One solver step of each driveline, with a slipping actuator and tire-like wheel loads.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tvdsim::driveline::solve::LinearLoad;
+use tvdsim::driveline::LinearLoad;
 use tvdsim::driveline::{DrivelineKind, DrivelineSpec};
 
 fn bench_steps(c: &mut Criterion) {

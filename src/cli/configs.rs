@@ -3,8 +3,8 @@
 use super::Exit;
 use super::args::ConfigsArgs;
 use super::output::print_json;
-use crate::driveline::configs;
-use crate::driveline::gearsets::RavRatios;
+use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
+use crate::driveline::RavRatios;
 
 /// Analyses every arrangement at the given ratios; impossible ratios are bad input, named by flag.
 pub(super) fn run(args: &ConfigsArgs) -> Result<(), Exit> {
@@ -17,13 +17,13 @@ pub(super) fn run(args: &ConfigsArgs) -> Result<(), Exit> {
         ))
     })?;
     if args.json {
-        let rows: Vec<_> = configs::analyse_all(&ratios)
+        let rows: Vec<_> = analyse_all(&ratios)
             .iter()
-            .map(configs::to_json)
+            .map(ConfigAnalysis::to_json)
             .collect();
         print_json(&serde_json::Value::Array(rows))
     } else {
-        print!("{}", configs::format_table(&ratios));
+        print!("{}", format_table1(&ratios));
         Ok(())
     }
 }

@@ -164,9 +164,11 @@ pub fn analyse_all(ratios: &RavRatios) -> Vec<ConfigAnalysis> {
     RavConfig::all().map(|c| analyse(c, ratios)).collect()
 }
 
-/// The JSON row of `tvdsim configs --json`.
-pub fn to_json(a: &ConfigAnalysis) -> serde_json::Value {
-    serde_json::json!({
+impl ConfigAnalysis {
+    /// The JSON row of `tvdsim configs --json`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let a = self;
+        serde_json::json!({
         "no": a.config.no,
         "in": a.config.input.code(),
         "w1": a.config.w1.code(),
@@ -175,11 +177,12 @@ pub fn to_json(a: &ConfigAnalysis) -> serde_json::Value {
         "b1_effect": a.brakes[0].effect.label(),
         "b2_effect": a.brakes[1].effect.label(),
         "feasible": a.feasible,
-    })
+        })
+    }
 }
 
 /// The printed table, one row per arrangement, as the paper prints it plus the lever numbers.
-pub fn format_table(ratios: &RavRatios) -> String {
+pub fn format_table1(ratios: &RavRatios) -> String {
     let mut out = format!(
         "Ravigneaux connection arrangements (paper Table 1), i_sl = {}, i_ss = {}\n\
          lever positions: sl {:+.3}, c {:+.3}, r {:+.3}, ss {:+.3}\n\n",

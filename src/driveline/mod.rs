@@ -4,23 +4,27 @@
 //! Conventions: every shaft speed is in rad/s, positive in the direction the wheels turn when the car
 //! drives forward; torques in N m act on a shaft in its positive direction.
 
-pub mod configs;
-pub mod friction;
-pub mod gearsets;
-pub mod layouts;
-pub mod network;
-pub mod params;
-pub mod solve;
-pub mod spec;
-pub mod transfer;
+mod configs;
+mod friction;
+mod gearsets;
+mod layouts;
+mod network;
+mod params;
+mod solve;
+mod spec;
+mod transfer;
 
-pub use configs::{BrakeEffect, ConfigAnalysis, RavConfig, analyse_all};
+pub use configs::{
+    BrakeAnalysis, BrakeEffect, ConfigAnalysis, RavConfig, analyse, analyse_all, format_table1,
+};
 pub use friction::{FrictionElement, FrictionLaw, SlipState};
 pub use gearsets::{Member, RavRatios};
 pub use layouts::{Actuator, Driveline, DrivelineKind};
 pub use network::{Constraint, Network, ShaftId};
+pub use params::{non_negative, positive};
 pub use params::ParamError;
 pub use solve::{LinearLoad, StepReport};
+pub use transfer::actuator_transfer;
 pub use spec::{
     DrivelineSpec, OpenDiffParams, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams, SolidAxleParams,
     SpcTvdParams, StcTvdParams,

@@ -8,8 +8,8 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use super::file_browser::FileBrowser;
 use super::input::Manual;
-use crate::driveline::configs::{RavConfig, analyse};
-use crate::driveline::gearsets::RavRatios;
+use crate::driveline::{RavConfig, analyse};
+use crate::driveline::RavRatios;
 use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::scene::Scene;
 use crate::sim::CommandSource;

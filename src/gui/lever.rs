@@ -8,8 +8,8 @@
 
 use bevy_egui::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
 
-use crate::driveline::configs::RavConfig;
-use crate::driveline::gearsets::{Member, RavRatios};
+use crate::driveline::RavConfig;
+use crate::driveline::{Member, RavRatios};
 use crate::driveline::{Driveline, DrivelineSpec, SlipState};
 
 fn state_colour(s: SlipState) -> Color32 {

@@ -33,11 +33,17 @@ pub const FILE_FIELD: &str = "<file>";
     allowed_suffix(.allowed)
 )]
 pub struct SceneError {
+    /// The scene file.
     pub path: PathBuf,
+    /// 1-based line (0 when the file could not be read).
     pub line: usize,
+    /// 1-based column, in characters (0 when the file could not be read).
     pub column: usize,
+    /// Dotted field path, or `<file>`.
     pub field: String,
+    /// What is wrong.
     pub message: String,
+    /// What is allowed there (empty when nothing specific can be said).
     pub allowed: String,
 }
 

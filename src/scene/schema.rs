@@ -6,14 +6,22 @@ use serde::{Deserialize, Serialize};
 use crate::driveline::DrivelineSpec;
 use crate::vehicle::VehicleParams;
 
+/// One run's whole setup: the car, its driveline and tire, what the driver does, how long, what
+/// to report and what to expect.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scene {
+    /// The scene's name (default: the file's stem), used for output file names.
     pub name: String,
+    /// Free text about the scene.
     pub description: String,
+    /// The car.
     pub vehicle: VehicleParams,
+    /// The rear driveline: its kind and that kind's parameters.
     pub driveline: DrivelineSpec,
+    /// The tire model.
     pub tire: TireSpec,
+    /// The commands over time.
     pub maneuver: Maneuver,
     /// Length of the measured part, from t = 0 (the launch before it is extra).
     pub duration_s: f64,
@@ -21,7 +29,9 @@ pub struct Scene {
     pub step_s: f64,
     /// Stop early once the heading has turned this far from t = 0 (a full circle is 360).
     pub stop_after_turn_deg: Option<f64>,
+    /// What the run reports.
     pub output: OutputSpec,
+    /// What `tvdsim check` expects of the run.
     pub expect: Expectations,
 }
 
@@ -48,6 +58,8 @@ impl Default for Scene {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TireSpec {
+    /// A .tir file (MF-Tyre property file); relative to the scene file in the file, resolved
+    /// against its folder when the scene is loaded.
     pub file: Option<String>,
     /// MF-Tyre scaling factor LKY (cornering stiffness), applied on top of the file's value: the
     /// paper gives no tire data, so this is one of the two calibrated parameters (see README).
@@ -69,20 +81,26 @@ impl Default for TireSpec {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Schedule {
+    /// The value before the first point (and always, without points).
     pub initial: f64,
     /// (t_s, value) pairs with non-decreasing times.
     pub points: Vec<(f64, f64)>,
+    /// How the value goes from one point to the next.
     pub interpolation: Interpolation,
 }
 
+/// How a [`Schedule`] goes between its points.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Interpolation {
+    /// Each point's value holds until the next point.
     #[default]
     Step,
+    /// Straight lines between points; the last value holds after the last point.
     Linear,
 }
 
 impl Schedule {
+    /// The value `v` at all times.
     pub fn constant(v: f64) -> Self {
         Self {
             initial: v,
@@ -98,6 +116,7 @@ impl Schedule {
         }
     }
 
+    /// The value at time `t_s` (s, 0 = start of the measured part).
     pub fn value_at(&self, t_s: f64) -> f64 {
         let Some(first) = self.points.first() else {
             return self.initial;
@@ -120,12 +139,15 @@ impl Schedule {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Maneuver {
+    /// Time from rest to t = 0 (s), in which the speed controller brings the car up to speed.
     pub launch_s: f64,
+    /// Speed the P controller holds (km/h; paper: 60 km/h).
     pub target_speed_kmh: Schedule,
     /// Front-wheel steering angle (degrees, positive = left), the mean of the Ackermann pair.
     pub steer_deg: Schedule,
     /// Press-on force of actuator 1 (B1 / C1) and 2 (B2 / C2), N.
     pub actuator1_n: Schedule,
+    /// Press-on force of actuator 2 (B2 / C2), N.
     pub actuator2_n: Schedule,
 }
 
@@ -141,6 +163,7 @@ impl Default for Maneuver {
     }
 }
 
+/// What a run reports beyond its summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OutputSpec {
@@ -170,6 +193,7 @@ pub struct Expectations {
     pub y_at: Vec<(f64, f64, f64)>,
     /// Circle-fit radius within [min, max] m.
     pub radius_m: Option<(f64, f64)>,
+    /// How the run must end.
     pub outcome: Option<Outcome>,
     /// Peak |lateral acceleration| at most this (m/s^2).
     pub max_lateral_accel_mps2: Option<f64>,
@@ -181,10 +205,15 @@ pub struct Expectations {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
+    /// The steady part turned too little to fit a circle (`analysis::STRAIGHT_TURN_DEG`).
     Straight,
+    /// A steady circle (a radius was fitted).
     Circle,
+    /// The sideslip passed `sim::SPIN_SIDESLIP_DEG` at speed.
     Spin,
+    /// The body turned upside down.
     Rollover,
+    /// The state went non-finite.
     Diverged,
 }
 

@@ -12,7 +12,9 @@ use super::schema::{Scene, Schedule};
 pub struct FieldError {
     /// Dotted path, e.g. `vehicle.suspension.spring_npm`.
     pub field: String,
+    /// What is wrong.
     pub message: String,
+    /// What is allowed.
     pub allowed: String,
 }
 

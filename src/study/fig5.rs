@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::driveline::solve::LinearLoad;
+use crate::driveline::LinearLoad;
 use crate::driveline::{Driveline, DrivelineSpec, PAPER_WHEEL_INERTIA_KGM2};
 use crate::files::{Existing, write_atomic};
 use crate::plot::{Panel, Series, save_panels};

@@ -15,8 +15,8 @@ use std::path::{Path, PathBuf};
 
 pub use paper_scenes::{PAPER_SCENES, paper_scene};
 
-use crate::driveline::configs;
-use crate::driveline::gearsets::RavRatios;
+use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
+use crate::driveline::RavRatios;
 use crate::files::{Existing, write_atomic};
 
 /// What a study produced.
@@ -48,14 +48,14 @@ pub const STUDIES: &[Study] = &[
         about: "the twelve Ravigneaux arrangements and their lever-derived TVD verdicts",
         run: |_| {
             let ratios = RavRatios::PAPER;
-            let rows: Vec<_> = configs::analyse_all(&ratios)
+            let rows: Vec<_> = analyse_all(&ratios)
                 .iter()
-                .map(configs::to_json)
+                .map(ConfigAnalysis::to_json)
                 .collect();
             Ok(StudyOutput {
                 name: "table1",
                 json: serde_json::Value::Array(rows),
-                report: configs::format_table(&ratios),
+                report: format_table1(&ratios),
                 files: vec![],
             })
         },

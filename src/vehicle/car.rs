@@ -5,45 +5,58 @@ use bevy::prelude::*;
 
 use super::geometry::{Corner, corners};
 use super::params::VehicleParams;
-use crate::driveline::params::ParamError;
+use crate::driveline::ParamError;
 use crate::driveline::{Driveline, DrivelineSpec, ShaftId};
 use crate::tire::{ContactForces, TireModel, TireState};
 
 /// Where a wheel touches the pad this tick (world frame, Bevy axes).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Contact {
+    /// Where the suspension ray hit the pad (m, world).
     pub point: DVec3,
+    /// The pad's unit normal there.
     pub normal: DVec3,
-    /// Spring length (m) and its rate of shortening (m/s).
+    /// Spring length (m).
     pub spring_length_m: f64,
+    /// Rate of shortening of the spring (m/s, positive in compression).
     pub compression_rate_mps: f64,
 }
 
 /// One wheel: suspension contact, steer angle, tire state and the forces of the last tick.
 #[derive(Debug, Clone, Default)]
 pub struct Wheel {
+    /// The suspension's contact this tick; `None` when the wheel is in the air.
     pub contact: Option<Contact>,
+    /// Strut force carried to the tire (N).
     pub normal_load_n: f64,
+    /// Road-wheel steer angle (rad, positive = left), from the Ackermann pair.
     pub steer_rad: f64,
+    /// The tire's transient slip state (carcass deflections).
     pub tire_state: TireState,
+    /// The tire forces of the last tick.
     pub forces: ContactForces,
     /// Spin angle for the visuals (rad).
     pub spin_angle_rad: f64,
     /// Wheel-frame contact velocity of the last tick (m/s), for telemetry.
     pub vx_mps: f64,
+    /// Lateral contact velocity in the wheel frame of the last tick (m/s, positive left).
     pub vy_mps: f64,
 }
 
 /// The car's physics state outside rapier: driveline, wheels, tire model.
 #[derive(Component, Debug, Clone)]
 pub struct Car {
+    /// The vehicle it was built from.
     pub params: VehicleParams,
+    /// Hardpoints and axle of each corner (fl, fr, rl, rr).
     pub corners: [Corner; 4],
+    /// The tire model, the same at every corner (right-hand tires mirrored).
     pub tire: TireModel,
     /// Rear driveline plus the powertrain shaft and the two free front-wheel shafts.
     pub driveline: Driveline,
     /// Spin shaft of each corner, in corner order (fl, fr, rl = W1, rr = W2).
     pub wheel_shafts: [ShaftId; 4],
+    /// The four wheels in corner order.
     pub wheels: [Wheel; 4],
     /// Drive torque at the propshaft commanded this tick (N m).
     pub drive_torque_nm: f64,
@@ -78,6 +91,7 @@ impl Car {
         })
     }
 
+    /// Spin speed of the wheel at `corner` (rad/s, corner order fl, fr, rl, rr).
     pub fn wheel_speed_radps(&self, corner: usize) -> f64 {
         self.driveline.speed(self.wheel_shafts[corner])
     }

@@ -11,7 +11,7 @@ use super::command::DriveCommand;
 use super::controller::drive_torque_nm;
 use super::steering::ackermann_angles_rad;
 use super::suspension::{ray_length_m, strut_force_n};
-use crate::driveline::solve::LinearLoad;
+use crate::driveline::LinearLoad;
 use crate::tire::{ContactForces, ContactInput};
 
 /// Speed below which rolling resistance fades out smoothly (m/s), so a parked wheel sees no
