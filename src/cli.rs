@@ -401,11 +401,7 @@ pub fn replay_window(
             after_s,
             record: None,
         },
-        Some(crate::gui::playback::Playback::new(
-            replay,
-            file.to_path_buf(),
-            at_s,
-        )),
+        Some(crate::gui::Playback::new(replay, file.to_path_buf(), at_s)),
     ))
 }
 

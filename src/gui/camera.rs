@@ -4,16 +4,22 @@
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 
+use super::WindowSet;
 use super::vehicle_visual::CarVisualRoot;
 
+/// Which camera the window looks through.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub enum CameraMode {
+    /// Behind and above the car, looking where it heads.
     Chase,
+    /// High above the car, north up, like the paper's trajectory plots.
     TopDown,
+    /// Around the car at a yaw and pitch (rad) and a distance (m) the mouse sets.
     Orbit { yaw: f32, pitch: f32, distance: f32 },
 }
 
 impl CameraMode {
+    /// Its name on the HUD's buttons.
     pub fn label(self) -> &'static str {
         match self {
             CameraMode::Chase => "chase",
@@ -22,6 +28,7 @@ impl CameraMode {
         }
     }
 
+    /// The camera the C key goes to next.
     pub fn next(self) -> Self {
         match self {
             CameraMode::Chase => CameraMode::TopDown,
@@ -30,6 +37,7 @@ impl CameraMode {
         }
     }
 
+    /// The orbit camera's starting view.
     pub fn orbit() -> Self {
         CameraMode::Orbit {
             yaw: 0.8,
@@ -39,10 +47,16 @@ impl CameraMode {
     }
 }
 
+/// The camera, its modes and its mouse controls.
 pub fn plugin(app: &mut App) {
     app.insert_resource(CameraMode::Chase)
         .add_systems(Startup, spawn_camera)
-        .add_systems(Update, (orbit_controls, follow_car).chain());
+        .add_systems(
+            Update,
+            (orbit_controls, follow_car)
+                .chain()
+                .in_set(WindowSet::Camera),
+        );
 }
 
 fn spawn_camera(mut commands: Commands) {

@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
 use super::file_browser::FileBrowser;
-use super::input::Manual;
+use super::input::{Manual, take_over};
 use crate::driveline::DrivelineKind;
 use crate::driveline::configs::{RavConfig, analyse};
 use crate::driveline::gearsets::RavRatios;
@@ -19,13 +19,19 @@ use crate::sim::{Restart, RunCause, SimSettings};
 /// What the panel edits before it is applied with a restart.
 #[derive(Resource, Debug, Clone)]
 pub struct Editor {
+    /// The scene as edited (applied on restart).
     pub scene: Scene,
+    /// The folder the scene's relative file paths are resolved from.
     pub scene_dir: PathBuf,
+    /// The scene file typed or picked for loading.
     pub scene_path: String,
+    /// The last restart or load, or why it failed.
     pub message: String,
+    /// The file browser for picking a scene.
     pub browser: FileBrowser,
 }
 
+/// The control panel and its editor, in the window that drives.
 pub fn plugin(app: &mut App) {
     app.add_systems(Startup, init_editor)
         .add_systems(EguiPrimaryContextPass, control_panel);
@@ -156,32 +162,7 @@ fn control_panel(
             }
             ui.separator();
             ui.label("drive (takes over from the scene timeline)");
-            let mut take_over = false;
-            take_over |= ui
-                .add(
-                    egui::Slider::new(&mut command.target_speed_kmh, 0.0..=150.0)
-                        .text("target km/h"),
-                )
-                .changed();
-            take_over |= ui
-                .add(egui::Slider::new(&mut command.steer_deg, -30.0..=30.0).text("steer deg"))
-                .changed();
-            for a in 0..2 {
-                ui.horizontal(|ui| {
-                    take_over |= ui
-                        .checkbox(&mut manual.actuator_on[a], format!("act {}", a + 1))
-                        .changed();
-                    take_over |= ui
-                        .add(
-                            egui::Slider::new(&mut manual.actuator_force_n[a], 0.0..=9000.0)
-                                .text("N"),
-                        )
-                        .changed();
-                });
-            }
-            if take_over && *source == CommandSource::Timeline {
-                *source = CommandSource::Driver;
-            }
+            drive_controls(ui, &mut source, &mut command, &mut manual);
             ui.separator();
             ui.horizontal(|ui| {
                 ui.label("scene file");
@@ -202,6 +183,49 @@ fn control_panel(
         load(&mut editor, &mut restarts);
     }
     Ok(())
+}
+
+/// The driving sliders: they show the command in force and edit copies, so the command is written
+/// only by the driver: a change takes the command over first (carrying the actuators in force),
+/// then applies.
+fn drive_controls(
+    ui: &mut egui::Ui,
+    source: &mut CommandSource,
+    command: &mut DriveCommand,
+    manual: &mut Manual,
+) {
+    let mut edit = *command;
+    let mut on = if *source == CommandSource::Driver {
+        manual.actuator_on
+    } else {
+        command.actuator_n.map(|f| f > 0.0)
+    };
+    let mut force_n = manual.actuator_force_n;
+    let mut changed = false;
+    changed |= ui
+        .add(egui::Slider::new(&mut edit.target_speed_kmh, 0.0..=150.0).text("target km/h"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut edit.steer_deg, -30.0..=30.0).text("steer deg"))
+        .changed();
+    for a in 0..2 {
+        ui.horizontal(|ui| {
+            changed |= ui.checkbox(&mut on[a], format!("act {}", a + 1)).changed();
+            changed |= ui
+                .add(egui::Slider::new(&mut force_n[a], 0.0..=9000.0).text("N"))
+                .changed();
+        });
+    }
+    if !changed {
+        return;
+    }
+    take_over(source, command, manual);
+    if *source == CommandSource::Driver {
+        command.target_speed_kmh = edit.target_speed_kmh;
+        command.steer_deg = edit.steer_deg;
+        manual.actuator_on = on;
+        manual.actuator_force_n = force_n;
+    }
 }
 
 /// Loads the scene file named in the editor and restarts on it, or says what is wrong with it.

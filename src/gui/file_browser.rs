@@ -8,7 +8,9 @@ use bevy_egui::egui;
 /// One line of a folder listing.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Entry {
+    /// The file or folder name.
     pub name: String,
+    /// Whether it is a folder.
     pub is_dir: bool,
 }
 
@@ -38,6 +40,7 @@ pub fn list_dir(dir: &Path, extensions: &[&str]) -> std::io::Result<Vec<Entry>> 
 /// The browser's state: the folder shown and its listing.
 #[derive(Debug, Clone)]
 pub struct FileBrowser {
+    /// Whether the browser is shown.
     pub open: bool,
     dir: PathBuf,
     dir_text: String,
@@ -46,6 +49,7 @@ pub struct FileBrowser {
 }
 
 impl FileBrowser {
+    /// A closed browser in `dir`, listing folders and files with these extensions.
     pub fn new(dir: PathBuf, extensions: &'static [&'static str]) -> Self {
         let mut b = Self {
             open: false,
@@ -58,10 +62,7 @@ impl FileBrowser {
         b
     }
 
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
+    /// Shows `dir` (an unreadable folder shows why).
     pub fn go_to(&mut self, dir: PathBuf) {
         self.listing =
             list_dir(&dir, self.extensions).map_err(|e| format!("{}: {e}", dir.display()));

@@ -9,8 +9,11 @@
 use bevy::input::gamepad::{Gamepad, GamepadAxis, GamepadButton};
 use bevy::prelude::*;
 
+use super::WindowSet;
 use super::camera::CameraMode;
-use super::input::{MAX_STEER_DEG, Manual, ViewAction, reset, set_actuators, take_over};
+use super::input::{
+    MAX_STEER_DEG, Manual, ViewAction, reset, set_actuators, step_target_speed, take_over,
+};
 use super::vehicle_visual::ShowForces;
 use crate::sim::command::{CommandSource, DriveCommand};
 use crate::sim::{CarTemplate, Restart, SimSettings};
@@ -30,51 +33,85 @@ pub const BUTTONS: &[(&str, &str)] = &[
     ("Select", "reset"),
 ];
 
+/// Gamepad driving and reset, in the window that drives (not while a replay plays). The pad
+/// writes the command only once the driver has it; the first driving input takes it over.
 pub fn driving_plugin(app: &mut App) {
-    app.add_systems(Update, gamepad_driving);
+    app.add_systems(
+        Update,
+        (
+            take_over_on_pad.run_if(resource_equals(CommandSource::Timeline)),
+            gamepad_driving.run_if(resource_equals(CommandSource::Driver)),
+            gamepad_reset,
+        )
+            .chain()
+            .in_set(WindowSet::Input),
+    );
 }
 
+/// The pad's view buttons (camera, force arrows, pause): in every window.
 pub fn view_plugin(app: &mut App) {
-    app.add_systems(Update, gamepad_view);
+    app.add_systems(Update, gamepad_view.in_set(WindowSet::Input));
 }
 
 fn beyond_deadzone(v: f32) -> Option<f64> {
     (v.abs() > DEADZONE).then_some(f64::from(v))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn gamepad_driving(
+/// The stick's X deflection (-1 full left .. 1 full right), if it is out of its deadzone.
+fn stick(pad: &Gamepad) -> Option<f64> {
+    pad.get(GamepadAxis::LeftStickX).and_then(beyond_deadzone)
+}
+
+/// The pedals (right trigger drives, left brakes), if either is pressed beyond its deadzone.
+fn pedals(pad: &Gamepad) -> Option<f64> {
+    let drive = pad.get(GamepadButton::RightTrigger2).unwrap_or(0.0);
+    let brake = pad.get(GamepadButton::LeftTrigger2).unwrap_or(0.0);
+    beyond_deadzone(drive.max(brake)).map(|_| f64::from(drive - brake))
+}
+
+fn take_over_on_pad(
     pads: Query<&Gamepad>,
     mut source: ResMut<CommandSource>,
-    mut command: ResMut<DriveCommand>,
+    command: Res<DriveCommand>,
     mut manual: ResMut<Manual>,
-    settings: Res<SimSettings>,
-    template: Res<CarTemplate>,
-    mut restarts: MessageWriter<Restart>,
 ) {
+    let buttons = [
+        GamepadButton::DPadUp,
+        GamepadButton::DPadDown,
+        GamepadButton::South,
+        GamepadButton::East,
+    ];
     for pad in &pads {
-        let steer = pad.get(GamepadAxis::LeftStickX).and_then(beyond_deadzone);
-        let drive = pad.get(GamepadButton::RightTrigger2).unwrap_or(0.0);
-        let brake = pad.get(GamepadButton::LeftTrigger2).unwrap_or(0.0);
-        let pedals = beyond_deadzone(drive.max(brake)).map(|_| f64::from(drive - brake));
-        let buttons = [
-            GamepadButton::DPadUp,
-            GamepadButton::DPadDown,
-            GamepadButton::South,
-            GamepadButton::East,
-        ];
-        if steer.is_some()
-            || pedals.is_some()
+        if stick(pad).is_some()
+            || pedals(pad).is_some()
             || pad.get_just_pressed().any(|b| buttons.contains(b))
         {
             take_over(&mut source, &command, &mut manual);
         }
-        if pad.just_pressed(GamepadButton::Select) {
-            restarts.write(reset(&settings, &template));
-        }
-        if *source != CommandSource::Driver {
-            continue;
-        }
+    }
+}
+
+fn gamepad_reset(
+    pads: Query<&Gamepad>,
+    settings: Res<SimSettings>,
+    template: Res<CarTemplate>,
+    mut restarts: MessageWriter<Restart>,
+) {
+    if pads
+        .iter()
+        .any(|pad| pad.just_pressed(GamepadButton::Select))
+    {
+        restarts.write(reset(&settings, &template));
+    }
+}
+
+fn gamepad_driving(
+    pads: Query<&Gamepad>,
+    mut command: ResMut<DriveCommand>,
+    mut manual: ResMut<Manual>,
+) {
+    for pad in &pads {
+        let (steer, pedals) = (stick(pad), pedals(pad));
         // stick left (negative x) steers left (positive steer)
         match steer {
             Some(x) => command.steer_deg = -x * MAX_STEER_DEG,
@@ -88,11 +125,11 @@ fn gamepad_driving(
         }
         if pad.just_pressed(GamepadButton::DPadUp) {
             command.throttle = None;
-            command.target_speed_kmh = (command.target_speed_kmh + 5.0).min(200.0);
+            step_target_speed(&mut command, 1.0);
         }
         if pad.just_pressed(GamepadButton::DPadDown) {
             command.throttle = None;
-            command.target_speed_kmh = (command.target_speed_kmh - 5.0).max(0.0);
+            step_target_speed(&mut command, -1.0);
         }
         for (a, b) in [GamepadButton::South, GamepadButton::East]
             .into_iter()

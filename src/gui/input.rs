@@ -4,6 +4,7 @@
 
 use bevy::prelude::*;
 
+use super::WindowSet;
 use super::camera::CameraMode;
 use super::vehicle_visual::ShowForces;
 use crate::sim::command::{CommandSource, DriveCommand};
@@ -16,6 +17,7 @@ pub struct Manual {
     pub hold_steer: bool,
     /// Force applied when an actuator is switched on (N).
     pub actuator_force_n: [f64; 2],
+    /// Whether each actuator is switched on.
     pub actuator_on: [bool; 2],
 }
 
@@ -52,42 +54,65 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Esc", "close"),
 ];
 
+/// How fast the steering keys turn the wheels.
 const STEER_RATE_DEGPS: f64 = 12.0;
+/// The steer limit of the keys and the stick.
 pub const MAX_STEER_DEG: f64 = 30.0;
+/// What one press of a speed key or the d-pad changes the target by.
+const TARGET_STEP_KMH: f64 = 5.0;
+/// The highest target the keys and the d-pad set.
+const MAX_TARGET_KMH: f64 = 200.0;
 
 /// View, pause, time scale and single step: in every window, playback included.
 pub fn plugin(app: &mut App) {
     app.init_resource::<Manual>()
-        .add_systems(Update, (view_keys, single_step));
+        .add_systems(Update, view_keys.in_set(WindowSet::Input))
+        .add_systems(Update, single_step.in_set(WindowSet::Simulate));
 }
 
-/// Driving and reset: only when the user drives (not while a replay plays).
+/// Driving and reset: only when the user drives (not while a replay plays). The keys write the
+/// command only once the driver has it; the first driving key takes it over.
 pub fn driving_plugin(app: &mut App) {
-    app.add_systems(Update, (driving_keys, reset_key));
+    app.add_systems(
+        Update,
+        (
+            take_over_on_keys.run_if(resource_equals(CommandSource::Timeline)),
+            driving_keys.run_if(resource_equals(CommandSource::Driver)),
+            reset_key,
+        )
+            .chain()
+            .in_set(WindowSet::Input),
+    );
+}
+
+/// The keys that drive (and so take the command over from the scene's timeline).
+const DRIVING_KEYS: [KeyCode; 7] = [
+    KeyCode::ArrowUp,
+    KeyCode::ArrowDown,
+    KeyCode::ArrowLeft,
+    KeyCode::ArrowRight,
+    KeyCode::Digit1,
+    KeyCode::Digit2,
+    KeyCode::KeyT,
+];
+
+fn take_over_on_keys(
+    keys: Res<ButtonInput<KeyCode>>,
+    mut source: ResMut<CommandSource>,
+    command: Res<DriveCommand>,
+    mut manual: ResMut<Manual>,
+) {
+    if keys.any_just_pressed(DRIVING_KEYS) {
+        take_over(&mut source, &command, &mut manual);
+    }
 }
 
 fn driving_keys(
     keys: Res<ButtonInput<KeyCode>>,
     time: Res<Time<Real>>,
-    mut source: ResMut<CommandSource>,
     mut command: ResMut<DriveCommand>,
     mut manual: ResMut<Manual>,
 ) {
-    let driving = [
-        KeyCode::ArrowUp,
-        KeyCode::ArrowDown,
-        KeyCode::ArrowLeft,
-        KeyCode::ArrowRight,
-        KeyCode::Digit1,
-        KeyCode::Digit2,
-        KeyCode::KeyT,
-    ];
-    if keys.any_just_pressed(driving) {
-        take_over(&mut source, &command, &mut manual);
-    }
-    if *source != CommandSource::Driver {
-        return;
-    }
     if keys.just_pressed(KeyCode::KeyH) {
         manual.hold_steer = !manual.hold_steer;
     }
@@ -103,10 +128,10 @@ fn driving_keys(
         command.throttle = Some(up - down);
     } else {
         if keys.just_pressed(KeyCode::ArrowUp) {
-            command.target_speed_kmh = (command.target_speed_kmh + 5.0).min(200.0);
+            step_target_speed(&mut command, 1.0);
         }
         if keys.just_pressed(KeyCode::ArrowDown) {
-            command.target_speed_kmh = (command.target_speed_kmh - 5.0).max(0.0);
+            step_target_speed(&mut command, -1.0);
         }
     }
     let dt = time.delta_secs_f64();
@@ -141,6 +166,12 @@ pub fn take_over(source: &mut CommandSource, command: &DriveCommand, manual: &mu
     }
 }
 
+/// One step of the speed target up (`+1.0`) or down (`-1.0`), within 0-200 km/h.
+pub fn step_target_speed(command: &mut DriveCommand, direction: f64) {
+    command.target_speed_kmh =
+        (command.target_speed_kmh + direction * TARGET_STEP_KMH).clamp(0.0, MAX_TARGET_KMH);
+}
+
 /// Each actuator's press-on force: its slider's force while it is on, zero while it is off.
 pub fn set_actuators(command: &mut DriveCommand, manual: &Manual) {
     for a in 0..2 {
@@ -155,12 +186,16 @@ pub fn set_actuators(command: &mut DriveCommand, manual: &Manual) {
 /// What the view keys and the gamepad's view buttons do, whichever device asked.
 #[derive(Debug, Clone, Copy)]
 pub enum ViewAction {
+    /// The next camera (chase, top-down, orbit).
     NextCamera,
+    /// Force arrows on or off.
     ToggleForces,
+    /// Pause or resume the virtual clock.
     TogglePause,
 }
 
 impl ViewAction {
+    /// Does it to the camera, the force arrows or the virtual clock.
     pub fn apply(self, camera: &mut CameraMode, forces: &mut ShowForces, time: &mut Time<Virtual>) {
         match self {
             Self::NextCamera => *camera = camera.next(),

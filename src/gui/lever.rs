@@ -8,16 +8,13 @@
 
 use bevy_egui::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
 
+use super::palette;
 use crate::driveline::configs::RavConfig;
 use crate::driveline::gearsets::{Member, RavRatios};
 use crate::driveline::{Driveline, SlipState};
 
 fn state_colour(s: SlipState) -> Color32 {
-    match s {
-        SlipState::Open => Color32::from_gray(140),
-        SlipState::Forward | SlipState::Backward => Color32::from_rgb(255, 140, 0),
-        SlipState::Stuck => Color32::from_rgb(230, 30, 30),
-    }
+    palette::slip_state(s).egui()
 }
 
 /// One node on a lever: position, speed, labels, and an optional actuator (state, torque).
@@ -27,6 +24,12 @@ struct Node {
     name: String,
     role: String,
     actuator: Option<(SlipState, f64)>,
+}
+
+/// The state and torque of actuator `a`, for a node that has one.
+fn actuator_of(d: &Driveline, a: Option<usize>) -> Option<(SlipState, f64)> {
+    a.and_then(|a| d.actuator(a))
+        .map(|f| (f.state, f.torque_nm))
 }
 
 fn speed_of(d: &Driveline, shaft: &str) -> f64 {
@@ -53,9 +56,7 @@ fn rav_nodes(d: &Driveline, cfg: &RavConfig, ratios: &RavRatios) -> Vec<Node> {
                 speed: speed_of(d, shaft),
                 name: m.code().to_string(),
                 role: role.to_string(),
-                actuator: actuator
-                    .and_then(|a| d.actuator(a))
-                    .map(|f| (f.state, f.torque_nm)),
+                actuator: actuator_of(d, actuator),
             }
         })
         .collect()
@@ -177,9 +178,7 @@ fn stc_levers(d: &Driveline) -> Vec<(String, Vec<Node>)> {
                 speed: speed_of(d, shaft),
                 name: label.to_string(),
                 role: String::new(),
-                actuator: actuator
-                    .and_then(|a| d.actuator(a))
-                    .map(|f| (f.state, f.torque_nm)),
+                actuator: actuator_of(d, actuator),
             };
             let role = |s: &str| if s == "in" { "IN" } else { "W1" };
             (
@@ -206,9 +205,7 @@ fn spc_lever(d: &Driveline) -> Vec<Node> {
         speed,
         name: name.to_string(),
         role: String::new(),
-        actuator: actuator
-            .and_then(|a| d.actuator(a))
-            .map(|f| (f.state, f.torque_nm)),
+        actuator: actuator_of(d, actuator),
     };
     vec![
         node(0.0, 0.0, "0", None),

@@ -1,19 +1,27 @@
 //! The window: the same [`crate::sim::SimPlugin`] as the headless runner, with visuals, cameras,
 //! keyboard input and egui panels as plugins on top.
+//!
+//! [`GuiPlugin`] carries the window's mode, drive or replay, so no plugin reads the World while it
+//! is built. Each frame's work runs in the ordered [`WindowSet`]s: input, then the physics run
+//! outside the fixed loop, then the car's drawn pose, then the camera that follows it, then the
+//! views drawn from both, so a frame never shows the camera a frame behind the car.
 
-pub mod camera;
-pub mod controls;
-pub mod file_browser;
-pub mod gamepad;
-pub mod input;
-pub mod lever;
-pub mod pad;
-pub mod panels;
-pub mod playback;
-pub mod recording;
-pub mod screenshot;
-pub mod stepping;
-pub mod vehicle_visual;
+mod camera;
+mod controls;
+mod file_browser;
+mod gamepad;
+mod input;
+mod lever;
+mod pad;
+mod palette;
+mod panels;
+mod playback;
+mod recording;
+mod screenshot;
+mod stepping;
+mod vehicle_visual;
+
+pub use playback::Playback;
 
 use std::path::PathBuf;
 
@@ -30,36 +38,85 @@ use crate::vehicle::car::Car;
 pub struct DriveOptions {
     /// Save a PNG of the window at scene time `after_s` and exit.
     pub screenshot: Option<PathBuf>,
+    /// When to take the screenshot: scene time when driving, timeline time in a replay (s).
     pub after_s: f64,
-    /// Record from the start into this file.
+    /// Record from the start into this file (driving only).
     pub record: Option<PathBuf>,
 }
 
-/// Everything drawn on top of the simulation.
-pub struct GuiPlugin;
+/// What the window does with the simulation.
+#[derive(Debug, Clone)]
+pub enum WindowMode {
+    /// The user drives: keyboard, gamepad, the control panel and recording.
+    Drive,
+    /// A replay plays its recorded commands: no driving, no editing, no recording of it.
+    Replay(Box<Playback>),
+}
+
+/// The window's per-frame work in `Update`, in this order.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum WindowSet {
+    /// Keys, gamepad and the record key: what the user asks for this frame.
+    Input,
+    /// Physics ticks run outside the fixed loop (a seek's run-ahead, the single step).
+    Simulate,
+    /// The car's drawn pose, interpolated between physics ticks, and its wheels.
+    Pose,
+    /// The camera, after the pose it follows.
+    Camera,
+    /// What is drawn from the car and the camera: lamps, arrows, markings, the screenshot.
+    Views,
+}
+
+/// Everything drawn on top of the simulation, in drive or replay mode.
+pub struct GuiPlugin {
+    /// How the session was asked to run (screenshot, `--record`).
+    pub options: DriveOptions,
+    /// Driving or playing a replay.
+    pub mode: WindowMode,
+}
 
 impl Plugin for GuiPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins(EguiPlugin::default()).add_plugins((
-            pad::plugin,
-            vehicle_visual::plugin,
-            camera::plugin,
-            input::plugin,
-            gamepad::view_plugin,
-            panels::plugin,
-            screenshot::plugin,
-            stepping::plugin,
-        ));
-        // A replay plays its recorded commands: no driving, no editing, no recording of it.
-        if app.world().contains_resource::<playback::Playback>() {
-            app.add_plugins(playback::plugin);
-        } else {
-            app.add_plugins((
-                controls::plugin,
-                input::driving_plugin,
-                gamepad::driving_plugin,
-                recording::plugin,
+        app.insert_resource(self.options.clone())
+            .configure_sets(
+                Update,
+                (
+                    WindowSet::Input,
+                    WindowSet::Simulate,
+                    WindowSet::Pose,
+                    WindowSet::Camera,
+                    WindowSet::Views,
+                )
+                    .chain(),
+            )
+            .add_plugins(EguiPlugin::default())
+            .add_plugins((
+                pad::plugin,
+                vehicle_visual::plugin,
+                camera::plugin,
+                input::plugin,
+                gamepad::view_plugin,
+                panels::plugin,
+                screenshot::plugin,
+                stepping::plugin,
             ));
+        match &self.mode {
+            WindowMode::Replay(playback) => {
+                app.add_plugins(playback::PlaybackPlugin {
+                    playback: (**playback).clone(),
+                });
+            }
+            WindowMode::Drive => {
+                app.add_plugins((
+                    controls::plugin,
+                    input::driving_plugin,
+                    gamepad::driving_plugin,
+                    recording::RecordingPlugin {
+                        target: self.options.record.clone(),
+                    },
+                ));
+            }
         }
     }
 }
@@ -96,12 +153,16 @@ pub fn run_window(
     scene: Scene,
     car: Car,
     options: DriveOptions,
-    playback: Option<playback::Playback>,
+    playback: Option<Playback>,
 ) -> AppExit {
     let mut app = App::new();
     let title = match &playback {
         Some(p) => format!("tvdsim - replay {}", p.path.display()),
         None => format!("tvdsim - {}", scene.name),
+    };
+    let mode = match playback {
+        Some(p) => WindowMode::Replay(Box::new(p)),
+        None => WindowMode::Drive,
     };
     app.add_plugins(DefaultPlugins.set(WindowPlugin {
         primary_window: Some(Window {
@@ -115,11 +176,7 @@ pub fn run_window(
         settings: SimSettings::new(scene),
         car,
     })
-    .insert_resource(options);
-    if let Some(p) = playback {
-        app.insert_resource(p);
-    }
-    app.add_plugins(GuiPlugin);
+    .add_plugins(GuiPlugin { options, mode });
     single_threaded_physics(&mut app);
     app.run()
 }

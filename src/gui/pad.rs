@@ -3,17 +3,20 @@
 
 use bevy::prelude::*;
 
+use super::WindowSet;
 use crate::sim::Telemetry;
 use crate::vehicle::car::Car;
 
 /// Skid-pad circles, centred 60 m to the left of the start line (m).
 pub const SKIDPAD_CENTRE: Vec3 = Vec3::new(0.0, 0.0, -60.0);
+/// Radii of the skid-pad circles (m).
 pub const SKIDPAD_RADII_M: [f32; 3] = [20.0, 37.8, 56.4];
 /// The pad mesh is this big; the physics pad (a half-space) never ends.
 const PAD_SIZE_M: f32 = 8000.0;
 const GRID_M: f32 = 10.0;
 const GRID_REACH_M: f32 = 200.0;
 
+/// The pad, its markings, the sky and the sun.
 pub fn plugin(app: &mut App) {
     app.insert_resource(ClearColor(Color::srgb(0.53, 0.72, 0.92)))
         .insert_resource(GlobalAmbientLight {
@@ -22,7 +25,7 @@ pub fn plugin(app: &mut App) {
             ..default()
         })
         .add_systems(Startup, spawn_pad)
-        .add_systems(Update, draw_markings);
+        .add_systems(Update, draw_markings.in_set(WindowSet::Views));
 }
 
 fn spawn_pad(

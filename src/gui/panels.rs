@@ -19,6 +19,7 @@ const PLOT_WINDOW_S: f64 = 10.0;
 /// Wall seconds over which the HUD's real-time factor is taken.
 const RTF_WINDOW_S: f64 = 3.0;
 
+/// The lever diagram, the plots, the HUD and the key help.
 pub fn plugin(app: &mut App) {
     if !app.is_plugin_added::<FrameTimeDiagnosticsPlugin>() {
         app.add_plugins(FrameTimeDiagnosticsPlugin::default());
@@ -47,7 +48,6 @@ fn draw_panels(
     time: Res<Time<Virtual>>,
     real: Res<Time<Real>>,
     clock: Res<SimClock>,
-    playback: Option<Res<super::playback::Playback>>,
     diagnostics: Res<DiagnosticsStore>,
     timing: Res<super::stepping::PhysicsTiming>,
     mut recent_ticks: Local<std::collections::VecDeque<(f64, u64)>>,
@@ -181,12 +181,10 @@ fn draw_panels(
                 "actuators {:.0} / {:.0} N   input {}",
                 command.actuator_n[0],
                 command.actuator_n[1],
-                if playback.is_some() {
-                    "replay"
-                } else if *source == CommandSource::Timeline {
-                    "scene"
-                } else {
-                    "keyboard"
+                match *source {
+                    CommandSource::Timeline => "scene",
+                    CommandSource::Driver => "keyboard",
+                    CommandSource::Replay => "replay",
                 }
             ));
             ui.horizontal(|ui| {

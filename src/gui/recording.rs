@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 
-use super::DriveOptions;
+use super::WindowSet;
 use crate::replay::record::{Recording, new_recording_path};
 use crate::replay::verify::sample_every_ticks;
 use crate::sim::{SimClock, SimSettings};
@@ -27,29 +27,40 @@ pub struct RecordState {
     pub started: Option<(usize, u64)>,
     /// The file the next recording goes to (`--record`); otherwise a new name is chosen.
     pub target: Option<PathBuf>,
+    /// The last thing recording did (saved where, or why not), shown in the panel.
     pub message: String,
 }
 
-pub fn plugin(app: &mut App) {
-    let every = sample_every_ticks(&app.world().resource::<SimSettings>().scene);
-    let target = app
-        .world()
-        .get_resource::<DriveOptions>()
-        .and_then(|o| o.record.clone());
-    let mut log = Recording::new(every);
-    log.keep_finished = false;
-    app.insert_resource(log)
-        .insert_resource(RecordState {
+/// Recording in the window that drives: the recorder, the V key, the panel and the save on exit.
+pub(super) struct RecordingPlugin {
+    /// Record from the first run on into this file (`--record`); otherwise recording starts on V.
+    pub target: Option<PathBuf>,
+}
+
+impl Plugin for RecordingPlugin {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(RecordState {
             started: None,
-            target: target.clone(),
+            target: self.target.clone(),
             message: String::new(),
         })
-        .add_systems(Update, record_key)
+        .add_systems(Startup, start_recorder)
+        .add_systems(Update, record_key.in_set(WindowSet::Input))
         .add_systems(EguiPrimaryContextPass, record_panel)
         .add_systems(Last, save_on_exit);
-    if target.is_some() {
-        app.add_systems(Update, start_at_launch);
+        if self.target.is_some() {
+            app.add_systems(Update, start_at_launch.in_set(WindowSet::Input));
+        }
     }
+}
+
+/// The recorder, sampling as the scene the window opened on asks; it logs the current run only
+/// until recording starts. Made at startup, before the first run begins, from the settings then
+/// in force, so it does not depend on the order plugins are added in.
+fn start_recorder(mut commands: Commands, settings: Res<SimSettings>) {
+    let mut log = Recording::new(sample_every_ticks(&settings.scene));
+    log.keep_finished = false;
+    commands.insert_resource(log);
 }
 
 fn start(rec: &mut Recording, state: &mut RecordState, clock: &SimClock) {

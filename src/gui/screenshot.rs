@@ -6,8 +6,8 @@ use std::time::Duration;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 
-use super::DriveOptions;
 use super::playback::Playback;
+use super::{DriveOptions, WindowSet};
 use crate::sim::{SimClock, SimSettings};
 
 /// Give up if no frame could be captured within this much wall time after it was requested.
@@ -19,9 +19,10 @@ struct Capture {
     done: Option<Result<(), String>>,
 }
 
+/// `--screenshot`: capture at `--after`, save, exit.
 pub fn plugin(app: &mut App) {
     app.init_resource::<Capture>()
-        .add_systems(Update, request_capture)
+        .add_systems(Update, request_capture.in_set(WindowSet::Views))
         .add_observer(save_capture);
 }
 

@@ -46,6 +46,7 @@ struct FrameRecord {
     physics_s: f64,
 }
 
+/// The physics budget per frame and the timing report on exit.
 pub fn plugin(app: &mut App) {
     app.init_resource::<PhysicsTiming>()
         .add_systems(FixedFirst, tick_start)

@@ -3,6 +3,7 @@
 
 use bevy::prelude::*;
 
+use super::{WindowSet, palette};
 use crate::driveline::SlipState;
 use crate::vehicle::car::{Car, iso_to_bevy};
 use crate::vehicle::spawn::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS};
@@ -29,21 +30,18 @@ struct ActuatorLamp(usize);
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShowForces(pub bool);
 
+/// The car's meshes, their per-frame pose, the actuator lamps and the force arrows.
 pub fn plugin(app: &mut App) {
     app.insert_resource(ShowForces(true))
         .init_resource::<TickPoses>()
         .add_systems(FixedPostUpdate, remember_pose)
         .add_systems(
             Update,
-            (
-                dress_car,
-                interpolate_body,
-                place_wheels,
-                colour_lamps,
-                draw_forces,
-            )
-                .chain(),
-        );
+            (dress_car, interpolate_body, place_wheels)
+                .chain()
+                .in_set(WindowSet::Pose),
+        )
+        .add_systems(Update, (colour_lamps, draw_forces).in_set(WindowSet::Views));
 }
 
 /// Everything drawn for one car.
@@ -93,7 +91,7 @@ fn dress_car(
                     c.spawn((
                         ActuatorLamp(a),
                         Mesh3d(lamp.clone()),
-                        MeshMaterial3d(materials.add(Color::srgb(0.5, 0.5, 0.5))),
+                        MeshMaterial3d(materials.add(palette::slip_state(SlipState::Open).bevy())),
                         Transform::from_translation(
                             iso_to_bevy([rear[0], 0.0, 0.75]).as_vec3()
                                 + Vec3::Z * (a as f32 - 0.5) * 0.35,
@@ -184,18 +182,10 @@ fn colour_lamps(
             .actuator(lamp.0)
             .map_or(SlipState::Open, |f| f.state);
         if let Some(mut m) = materials.get_mut(&mat.0) {
-            m.base_color = state_colour(state);
-            m.emissive = state_colour(state).to_linear() * 0.6;
+            let colour = palette::slip_state(state).bevy();
+            m.base_color = colour;
+            m.emissive = colour.to_linear() * 0.6;
         }
-    }
-}
-
-/// The colour code of an actuator state, shared by the 3-D lamps and the lever panel.
-pub fn state_colour(state: SlipState) -> Color {
-    match state {
-        SlipState::Open => Color::srgb(0.5, 0.5, 0.5),
-        SlipState::Forward | SlipState::Backward => Color::srgb(1.0, 0.55, 0.0),
-        SlipState::Stuck => Color::srgb(0.9, 0.1, 0.1),
     }
 }
 
