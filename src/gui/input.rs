@@ -260,3 +260,56 @@ fn single_step(world: &mut World) {
         world.run_schedule(bevy::app::FixedMain);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::schema::Scene;
+    use crate::sim::runner::build_car;
+
+    /// The keyboard's driving systems alone, with the command held by `source`.
+    fn app_with_keys(source: CommandSource) -> App {
+        let scene = Scene::default();
+        let car = build_car(&scene, std::path::Path::new(".")).unwrap();
+        let mut app = App::new();
+        app.add_plugins(MinimalPlugins)
+            .add_message::<Restart>()
+            .init_resource::<ButtonInput<KeyCode>>()
+            .init_resource::<Manual>()
+            .insert_resource(source)
+            .init_resource::<DriveCommand>()
+            .insert_resource(SimSettings::new(scene))
+            .insert_resource(CarTemplate(car))
+            .add_plugins(driving_plugin);
+        app
+    }
+
+    fn press(app: &mut App, key: KeyCode) {
+        let mut keys = app.world_mut().resource_mut::<ButtonInput<KeyCode>>();
+        keys.reset_all();
+        keys.press(key);
+    }
+
+    #[test]
+    fn the_keys_take_the_command_from_the_timeline_but_never_from_a_replay() {
+        let mut app = app_with_keys(CommandSource::Replay);
+        press(&mut app, KeyCode::ArrowUp);
+        app.update();
+        assert_eq!(
+            *app.world().resource::<CommandSource>(),
+            CommandSource::Replay
+        );
+        assert_eq!(
+            *app.world().resource::<DriveCommand>(),
+            DriveCommand::default()
+        );
+        let mut app = app_with_keys(CommandSource::Timeline);
+        press(&mut app, KeyCode::ArrowUp);
+        app.update();
+        assert_eq!(
+            *app.world().resource::<CommandSource>(),
+            CommandSource::Driver
+        );
+        assert_eq!(app.world().resource::<DriveCommand>().target_speed_kmh, 5.0);
+    }
+}
