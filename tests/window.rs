@@ -133,8 +133,10 @@ fn the_window_renders_the_pad_the_car_and_the_lever_panel() {
         r.abs_diff(g) < 12 && g.abs_diff(b) < 12 && (60..200).contains(&r)
     });
     // the car: red paint (lit and shaded) where the chase camera (no smoothing in screenshot runs)
-    // puts the body
-    let car = p.share((0.42, 0.56), (0.3, 0.45), |r, g, b| {
+    // puts the body: the camera looks at the car's drawn pose of the same frame, so the body sits
+    // at the centre of the view, its red lower half just below the middle (the camera once ran
+    // before the pose was interpolated and drew the car a frame ahead, higher up in the view)
+    let car = p.share((0.44, 0.56), (0.5, 0.62), |r, g, b| {
         u16::from(r) > 100 && u16::from(r) > 2 * u16::from(g.max(b))
     });
     // the lever panel on the left: egui's dark background, with the lever line (light blue) on it
