@@ -28,23 +28,23 @@ pub struct PlaybackEvent {
 #[derive(Resource, Debug, Clone)]
 pub struct Playback {
     /// The replay being played.
-    pub replay: Replay,
+    pub(crate) replay: Replay,
     /// The file it was read from (shown in the title and the panel).
-    pub path: PathBuf,
+    pub(crate) path: PathBuf,
     /// The segment being simulated.
-    pub segment: usize,
+    pub(crate) segment: usize,
     /// The run generation the current segment's run will have once its restart is done.
-    pub awaiting: Option<u64>,
+    pub(crate) awaiting: Option<u64>,
     /// Run ahead to this tick of the current segment.
-    pub seek_to: Option<u64>,
+    pub(crate) seek_to: Option<u64>,
     /// The points worth jumping to, in timeline order.
-    pub events: Vec<PlaybackEvent>,
+    pub(crate) events: Vec<PlaybackEvent>,
     /// Recorded samples the playback found bit-identical so far.
-    pub matched: usize,
+    pub(crate) matched: usize,
     /// The first difference from the recording, if there was one.
-    pub divergence: Option<String>,
+    pub(crate) divergence: Option<String>,
     /// What went wrong last (a segment that could not be built), shown in the panel.
-    pub message: String,
+    pub(crate) message: String,
     /// Whether the virtual clock ran before a seek paused it.
     pub(super) resume_after_seek: bool,
     /// The timeline position to go to once the first run is up (`--at`, or the recording's start).
@@ -85,7 +85,7 @@ impl Playback {
     }
 
     /// The resources the simulation needs to play segment `k`.
-    pub fn feed(&self, k: usize) -> (ReplayFeed, StopAtTick) {
+    pub(crate) fn feed(&self, k: usize) -> (ReplayFeed, StopAtTick) {
         let seg = &self.replay.segments[k];
         (
             ReplayFeed {
@@ -96,7 +96,7 @@ impl Playback {
     }
 
     /// Timeline position (ticks from the start of playback) of a tick in a segment.
-    pub fn position(&self, segment: usize, tick: u64) -> u64 {
+    pub(crate) fn position(&self, segment: usize, tick: u64) -> u64 {
         let before: u64 = self.replay.segments[..segment]
             .iter()
             .map(|s| s.end_tick().saturating_sub(s.header.play_from_tick))
@@ -105,12 +105,12 @@ impl Playback {
     }
 
     /// Whether a restart or a run-ahead is under way.
-    pub fn seeking(&self) -> bool {
+    pub(crate) fn seeking(&self) -> bool {
         self.awaiting.is_some() || self.seek_to.is_some()
     }
 
     /// The timeline position to show: where a seek is going, else where the run is.
-    pub fn shown_position(&self, clock_tick: u64) -> u64 {
+    pub(crate) fn shown_position(&self, clock_tick: u64) -> u64 {
         let tick = if self.seeking() {
             self.seek_to.unwrap_or(0)
         } else {
@@ -120,7 +120,7 @@ impl Playback {
     }
 
     /// The segment and tick at a timeline position; a segment's end is the next one's start.
-    pub fn locate(&self, mut position: u64) -> (usize, u64) {
+    pub(crate) fn locate(&self, mut position: u64) -> (usize, u64) {
         let last = self.replay.segments.len() - 1;
         for (k, s) in self.replay.segments.iter().enumerate() {
             let len = s.end_tick().saturating_sub(s.header.play_from_tick);
@@ -133,7 +133,7 @@ impl Playback {
     }
 
     /// How to reach timeline `position` with the current run at `clock_tick`.
-    pub fn plan_seek(&self, position: u64, clock_tick: u64) -> SeekPlan {
+    pub(crate) fn plan_seek(&self, position: u64, clock_tick: u64) -> SeekPlan {
         let (k, tick) = self.locate(position);
         if k == self.segment && self.awaiting.is_none() && tick >= clock_tick {
             SeekPlan::RunAhead(tick)
@@ -150,7 +150,7 @@ pub fn ticks_in(s: f64, dt_s: f64) -> u64 {
 
 /// Segment starts, the recording's start, actuator switches, throttle-mode changes and changes
 /// of the target speed.
-pub fn events_of(replay: &Replay) -> Vec<PlaybackEvent> {
+fn events_of(replay: &Replay) -> Vec<PlaybackEvent> {
     let mut events = Vec::new();
     for (k, seg) in replay.segments.iter().enumerate() {
         let from = seg.header.play_from_tick;
