@@ -3,8 +3,8 @@
 use super::Exit;
 use super::args::ConfigsArgs;
 use super::output::print_json;
-use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
 use crate::driveline::RavRatios;
+use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
 
 /// Analyses every arrangement at the given ratios; impossible ratios are bad input, named by flag.
 pub(super) fn run(args: &ConfigsArgs) -> Result<(), Exit> {

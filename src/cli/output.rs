@@ -37,7 +37,7 @@ pub(super) fn write_atomic(
 /// A run's time series as CSV at `path` (the columns of `sim::csv_out`), written atomically.
 pub(super) fn write_run_csv(r: &RunResult, path: &Path) -> Result<(), Exit> {
     write_atomic(path, |out| {
-        crate::sim::csv_out::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
+        crate::sim::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
             .map_err(std::io::Error::from)
     })
 }

@@ -13,10 +13,15 @@ use super::params::ParamError;
 /// One connection arrangement of the Ravigneaux set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RavConfig {
+    /// Configuration number in the paper's Table 1 (1..=12).
     pub no: u8,
+    /// Member driven by the input IN (tied to the differential carrier).
     pub input: Member,
+    /// Member fixed to wheel W1's half-shaft.
     pub w1: Member,
+    /// Member that brake B1 holds to the housing.
     pub b1: Member,
+    /// Member that brake B2 holds to the housing.
     pub b2: Member,
 }
 
@@ -39,8 +44,10 @@ const TABLE1: [(Member, Member, Member, Member); 12] = [
 ];
 
 impl RavConfig {
+    /// Number of arrangements in the paper's Table 1.
     pub const COUNT: u8 = 12;
 
+    /// Configuration `no` (1..=12) of the paper's Table 1; an error for any other number.
     pub fn table1(no: u8) -> Result<Self, ParamError> {
         let (input, w1, b1, b2) =
             *TABLE1.get(usize::from(no).wrapping_sub(1)).ok_or_else(|| {
@@ -59,10 +66,12 @@ impl RavConfig {
         })
     }
 
+    /// All twelve configurations of Table 1, numbers 1..=12 in order.
     pub fn all() -> impl Iterator<Item = RavConfig> {
         (1..=Self::COUNT).map(|no| Self::table1(no).expect("1..=12 exist"))
     }
 
+    /// Member held by brake `brake` (0 = B1, any other index = B2).
     pub fn brake_member(&self, brake: usize) -> Member {
         if brake == 0 { self.b1 } else { self.b2 }
     }
@@ -72,11 +81,14 @@ impl RavConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BrakeEffect {
+    /// W1 turns faster than IN (`rho_B > 1`: B and W1 on opposite sides of IN on the lever).
     Faster,
+    /// W1 turns slower than IN (`rho_B < 1`).
     Slower,
 }
 
 impl BrakeEffect {
+    /// Word printed in the table and the JSON: "faster" or "slower".
     pub fn label(self) -> &'static str {
         match self {
             BrakeEffect::Faster => "faster",
@@ -88,10 +100,13 @@ impl BrakeEffect {
 /// The lever analysis of one brake of one arrangement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BrakeAnalysis {
+    /// Member the brake holds.
     pub member: Member,
+    /// Lever position x_B of that member (dimensionless; carrier 0, ring 1).
     pub lever_position: f64,
     /// W1/IN speed ratio with this brake's member held still.
     pub locked_ratio: f64,
+    /// Which way the brake moves W1 relative to IN, from `locked_ratio`.
     pub effect: BrakeEffect,
     /// Quasi-static torque moved to W1 (W1 torque minus W2 torque) per N m of brake torque, when the
     /// car drives straight forward (derived in [`super::transfer`]).
@@ -101,10 +116,15 @@ pub struct BrakeAnalysis {
 /// The lever analysis of one arrangement.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigAnalysis {
+    /// The arrangement analysed.
     pub config: RavConfig,
+    /// Lever position x_IN of the input member (dimensionless).
     pub input_position: f64,
+    /// Lever position x_W1 of W1's member (dimensionless).
     pub w1_position: f64,
+    /// Analyses of B1 and B2, in that order.
     pub brakes: [BrakeAnalysis; 2],
+    /// Whether it works as a TVD: the two brakes have opposite effects on W1.
     pub feasible: bool,
 }
 

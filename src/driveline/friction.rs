@@ -15,19 +15,25 @@ use super::params::{ParamError, positive};
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FrictionLaw {
+    /// Kinetic (sliding) friction coefficient mu in `T = mu r_eff n F` (dimensionless).
     pub mu_kinetic: f64,
+    /// Static (breakaway) friction coefficient (dimensionless), >= `mu_kinetic`.
     pub mu_static: f64,
+    /// Effective friction radius r_eff (m), the uniform-wear mean radius of the plates.
     pub effective_radius_m: f64,
+    /// Number of friction faces n of the plate pack.
     pub friction_faces: u32,
 }
 
 impl FrictionLaw {
+    /// Maximum press-on force of brakes B1 and B2 (N), the paper's Appendix Table A1.
+    pub const PAPER_MAX_FORCE_N: f64 = 7200.0;
+    /// Braking torque at that force (N m), the paper's Appendix Table A1.
+    pub const PAPER_MAX_TORQUE_NM: f64 = 230.0;
+
     /// The paper's actuator: 7200 N press-on force gives 230 N m (kinetic). Four faces of a wet
     /// plate pack (mu = 0.10, a typical paper-on-steel value in ATF) at r_eff = 79.9 mm; static
     /// friction 10 % above kinetic, so that breakaway needs slightly more than sliding sustains.
-    pub const PAPER_MAX_FORCE_N: f64 = 7200.0;
-    pub const PAPER_MAX_TORQUE_NM: f64 = 230.0;
-
     pub fn paper_default() -> Self {
         let mu_kinetic = 0.10;
         let friction_faces = 4;
@@ -90,12 +96,16 @@ pub enum SlipState {
     /// No press-on force: the element transmits nothing.
     #[default]
     Open,
+    /// Sliding with `w_a - w_b > 0`: kinetic torque `mu_k r_eff n F` opposes the relative speed.
     Forward,
+    /// Relative speed held at zero: it passes the torque that keeps it so, up to static capacity.
     Stuck,
+    /// Sliding with `w_a - w_b < 0`: kinetic torque opposes the relative speed.
     Backward,
 }
 
 impl SlipState {
+    /// Short name for displays and CSV: "open", "slip+", "stuck", "slip-".
     pub fn label(self) -> &'static str {
         match self {
             SlipState::Open => "open",
@@ -120,22 +130,29 @@ impl SlipState {
 /// relative speed `w_a - w_b`.
 #[derive(Debug, Clone)]
 pub struct FrictionElement {
+    /// Display name (B1, B2, C1, C2).
     pub name: String,
+    /// First shaft: the relative speed is `w_a - w_b`.
     pub a: ShaftId,
+    /// Second shaft, or `None` for a brake to the housing (`w_b = 0`).
     pub b: Option<ShaftId>,
+    /// Its Coulomb friction law.
     pub law: FrictionLaw,
     /// Press-on force command (N), set each tick by the actuator command.
     pub force_n: f64,
+    /// Slip state the last step ended in.
     pub state: SlipState,
     /// Torque the element transmitted in the last step (N m), signed as described above.
     pub torque_nm: f64,
 }
 
 impl FrictionElement {
+    /// An open clutch (no press-on force) between shafts `a` and `b`.
     pub fn clutch(name: &str, a: ShaftId, b: ShaftId, law: FrictionLaw) -> Self {
         Self::new(name, a, Some(b), law)
     }
 
+    /// An open brake (no press-on force) from shaft `a` to the housing.
     pub fn brake(name: &str, a: ShaftId, law: FrictionLaw) -> Self {
         Self::new(name, a, None, law)
     }
@@ -157,6 +174,7 @@ impl FrictionElement {
         w[self.a.0] - self.b.map_or(0.0, |b| w[b.0])
     }
 
+    /// Whether it is a brake (no second shaft: grounded to the housing).
     pub fn is_brake(&self) -> bool {
         self.b.is_none()
     }

@@ -21,8 +21,10 @@ pub enum Member {
 }
 
 impl Member {
+    /// The four members, in the order r, c, sl, ss.
     pub const ALL: [Member; 4] = [Member::R, Member::C, Member::Sl, Member::Ss];
 
+    /// Short code as in the paper's Table 1: "r", "c", "sl", "ss".
     pub fn code(self) -> &'static str {
         match self {
             Member::R => "r",
@@ -32,6 +34,7 @@ impl Member {
         }
     }
 
+    /// Name in words: "ring", "carrier", "large sun", "small sun".
     pub fn long_name(self) -> &'static str {
         match self {
             Member::R => "ring",
@@ -53,7 +56,9 @@ impl fmt::Display for Member {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RavRatios {
+    /// Large-sun ratio `i_sl = Z_r / Z_sl` (paper eq. 4; dimensionless).
     pub i_sl: f64,
+    /// Small-sun ratio `i_ss = Z_r / Z_ss` (paper eq. 3; dimensionless).
     pub i_ss: f64,
 }
 
@@ -70,6 +75,7 @@ impl RavRatios {
         i_ss: 2.0,
     };
 
+    /// Checked ratios: an error unless both are finite and `i_ss > i_sl > 1` (paper eq. 5).
     pub fn new(i_sl: f64, i_ss: f64) -> Result<Self, ParamError> {
         for (name, v) in [("i_sl", i_sl), ("i_ss", i_ss)] {
             if !v.is_finite() {
@@ -117,8 +123,11 @@ impl RavRatios {
 /// Pitch radii of the Ravigneaux members (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RavRadii {
+    /// Ring radius R_r (m).
     pub r: f64,
+    /// Large-sun radius R_sl (m).
     pub sl: f64,
+    /// Small-sun radius R_ss (m).
     pub ss: f64,
 }
 

@@ -16,19 +16,25 @@ use super::spec::DrivelineSpec;
 /// Which driveline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum DrivelineKind {
+    /// SA: both rear wheels on one rigid shaft.
     #[serde(rename = "SA")]
     SolidAxle,
+    /// OD: bevel open differential (carrier speed = mean wheel speed, equal torque split).
     #[serde(rename = "OD")]
     OpenDiff,
+    /// SPC-TVD: open differential plus gear pairs G1, G2 ending in clutches C1, C2 (Deur 2010).
     #[serde(rename = "SPC-TVD")]
     SpcTvd,
+    /// STC-TVD: open differential plus planetary sets PG1, PG2 with brakes B1, B2 to the housing.
     #[serde(rename = "STC-TVD")]
     StcTvd,
+    /// Rav-TVD, the paper's design: open differential plus one Ravigneaux set with brakes B1, B2.
     #[serde(rename = "Rav-TVD")]
     RavTvd,
 }
 
 impl DrivelineKind {
+    /// All five drivelines: SA, OD, SPC-TVD, STC-TVD, Rav-TVD.
     pub const ALL: [DrivelineKind; 5] = [
         DrivelineKind::SolidAxle,
         DrivelineKind::OpenDiff,
@@ -37,6 +43,7 @@ impl DrivelineKind {
         DrivelineKind::RavTvd,
     ];
 
+    /// The paper's short name (SA, OD, SPC-TVD, STC-TVD, Rav-TVD), also its serde name.
     pub fn code(self) -> &'static str {
         match self {
             DrivelineKind::SolidAxle => "SA",
@@ -47,12 +54,14 @@ impl DrivelineKind {
         }
     }
 
+    /// The kind whose short name is `s` (case-insensitive), `None` if none is.
     pub fn from_code(s: &str) -> Option<Self> {
         Self::ALL
             .into_iter()
             .find(|k| k.code().eq_ignore_ascii_case(s))
     }
 
+    /// Whether it has actuators: the TVDs do, SA and OD do not.
     pub fn has_actuators(self) -> bool {
         !matches!(self, DrivelineKind::SolidAxle | DrivelineKind::OpenDiff)
     }
@@ -67,6 +76,7 @@ impl fmt::Display for DrivelineKind {
 /// An actuator of a TVD: a named friction element (B1/B2 brakes or C1/C2 clutches).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Actuator {
+    /// Actuator name (B1, B2, C1, C2), the same as its friction element's.
     pub name: String,
     /// Index into `Network::friction`.
     pub friction: usize,
@@ -78,6 +88,7 @@ pub struct Actuator {
 pub struct Driveline {
     /// What it was built from (its kind and that kind's parameters).
     pub spec: DrivelineSpec,
+    /// Its shafts, ideal constraints and friction elements.
     pub network: Network,
     /// Shaft speeds (rad/s), in network order.
     pub speeds_radps: Vec<f64>,
@@ -85,6 +96,7 @@ pub struct Driveline {
     pub input: ShaftId,
     /// Where drive torque enters: `input`, or the powertrain shaft ahead of the final drive.
     pub drive: ShaftId,
+    /// Wheel half-shafts W1 and W2.
     pub wheels: [ShaftId; 2],
     /// Zero actuators for SA and OD, two for the TVDs.
     pub actuators: Vec<Actuator>,
@@ -145,6 +157,7 @@ impl Driveline {
         }
     }
 
+    /// Friction element of actuator `index`, `None` if there is no such actuator.
     pub fn actuator(&self, index: usize) -> Option<&FrictionElement> {
         self.actuators
             .get(index)
@@ -157,6 +170,7 @@ impl Driveline {
         &self.last_step
     }
 
+    /// Shaft names in network order (the telemetry columns).
     pub fn shaft_names(&self) -> Vec<&str> {
         self.network
             .shafts
@@ -165,6 +179,7 @@ impl Driveline {
             .collect()
     }
 
+    /// Current speed of `shaft` (rad/s).
     pub fn speed(&self, shaft: ShaftId) -> f64 {
         self.speeds_radps[shaft.0]
     }

@@ -21,14 +21,14 @@ pub use friction::{FrictionElement, FrictionLaw, SlipState};
 pub use gearsets::{Member, RavRatios};
 pub use layouts::{Actuator, Driveline, DrivelineKind};
 pub use network::{Constraint, Network, ShaftId};
-pub use params::{non_negative, positive};
 pub use params::ParamError;
+pub use params::{non_negative, positive};
 pub use solve::{LinearLoad, StepReport};
-pub use transfer::actuator_transfer;
 pub use spec::{
     DrivelineSpec, OpenDiffParams, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams, SolidAxleParams,
     SpcTvdParams, StcTvdParams,
 };
+pub use transfer::actuator_transfer;
 
 #[cfg(test)]
 mod tests;

@@ -14,7 +14,9 @@ pub struct ShaftId(pub usize);
 /// A rigid rotating body: its name (for display and CSV columns) and its inertia.
 #[derive(Debug, Clone)]
 pub struct Shaft {
+    /// Name for display and CSV columns.
     pub name: String,
+    /// Moment of inertia about its axis (kg m^2): its diagonal entry of M in eq. 7.
     pub inertia_kgm2: f64,
 }
 
@@ -22,7 +24,9 @@ pub struct Shaft {
 /// multiplier for display.
 #[derive(Debug, Clone)]
 pub struct Constraint {
+    /// Display name, saying what the multiplier is (e.g. "rav small-sun mesh F2").
     pub name: String,
+    /// The row's terms `(shaft, coeff_k)`: coefficients dimensionless, or m in rows with radii.
     pub terms: Vec<(ShaftId, f64)>,
 }
 
@@ -45,6 +49,7 @@ impl Constraint {
         Self::new(name, vec![(carrier, 2.0), (w1, -1.0), (w2, -1.0)])
     }
 
+    /// The constraint `sum_k coeff_k * w_k = 0` with the given terms.
     pub fn new(name: &str, terms: Vec<(ShaftId, f64)>) -> Self {
         Self {
             name: name.to_string(),
@@ -56,12 +61,16 @@ impl Constraint {
 /// A rotational network: shafts, constraints and friction elements. Built once, stepped many times.
 #[derive(Debug, Clone, Default)]
 pub struct Network {
+    /// The rigid bodies, indexed by [`ShaftId`].
     pub shafts: Vec<Shaft>,
+    /// The ideal constraints: the rows of G.
     pub constraints: Vec<Constraint>,
+    /// The clutches and brakes.
     pub friction: Vec<FrictionElement>,
 }
 
 impl Network {
+    /// Adds a shaft of inertia `inertia_kgm2` (kg m^2) and returns its id.
     pub fn add_shaft(&mut self, name: &str, inertia_kgm2: f64) -> ShaftId {
         self.shafts.push(Shaft {
             name: name.to_string(),
@@ -70,6 +79,7 @@ impl Network {
         ShaftId(self.shafts.len() - 1)
     }
 
+    /// Adds a constraint row and returns its index (that of its multiplier).
     pub fn add_constraint(&mut self, c: Constraint) -> usize {
         self.constraints.push(c);
         self.constraints.len() - 1
@@ -80,15 +90,18 @@ impl Network {
         self.constraints.extend(cs);
     }
 
+    /// Adds a friction element and returns its index.
     pub fn add_friction(&mut self, f: FrictionElement) -> usize {
         self.friction.push(f);
         self.friction.len() - 1
     }
 
+    /// Number of shafts.
     pub fn shaft_count(&self) -> usize {
         self.shafts.len()
     }
 
+    /// Id of the first shaft called `name`, if any.
     pub fn shaft_by_name(&self, name: &str) -> Option<ShaftId> {
         self.shafts.iter().position(|s| s.name == name).map(ShaftId)
     }

@@ -5,12 +5,16 @@ use std::fmt;
 /// A parameter outside what the model allows: names the field, the value and what is allowed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
+    /// Name of the parameter (e.g. `actuator.mu_static`).
     pub field: String,
+    /// The rejected value, as text.
     pub value: String,
+    /// What the model allows, in words.
     pub allowed: String,
 }
 
 impl ParamError {
+    /// The error for `field = value`, with what is allowed in words.
     pub fn new(field: &str, value: impl fmt::Display, allowed: &str) -> Self {
         Self {
             field: field.to_string(),

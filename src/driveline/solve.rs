@@ -27,6 +27,7 @@ use super::network::Network;
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct LinearLoad {
+    /// Load torque T0 at the current speed `w_now` (N m).
     pub torque_nm: f64,
     /// dT/dw in N m per rad/s. Must be <= 0 (a load that feeds energy back as speed grows is not
     /// implicit-stable and is clamped to 0).
@@ -34,6 +35,7 @@ pub struct LinearLoad {
 }
 
 impl LinearLoad {
+    /// A constant load torque `torque_nm` (N m), slope 0.
     pub fn constant(torque_nm: f64) -> Self {
         Self {
             torque_nm,

@@ -10,7 +10,7 @@ mod finite;
 mod hints;
 mod load;
 mod positions;
-pub mod schema;
+mod schema;
 mod validate;
 
 #[cfg(test)]
@@ -21,5 +21,7 @@ mod tests;
 pub use driveline::upgrade_old_drivelines;
 pub use hints::{driveline_kinds, outcomes};
 pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
-pub use schema::{Expectations, Interpolation, Maneuver, Outcome, Scene, Schedule};
+pub use schema::{
+    Expectations, Interpolation, Maneuver, Outcome, OutputSpec, Scene, Schedule, TireSpec,
+};
 pub use validate::{FieldError, validate_scene};

@@ -16,6 +16,7 @@
 //! ambiguity detection as an error, as avian's physics schedule does: two systems whose order
 //! could change a result and that nothing orders make the app fail to start, in every test.
 
+mod csv_out;
 mod plugin;
 mod restart;
 mod runner;
@@ -24,8 +25,7 @@ mod source;
 mod stop;
 mod telemetry;
 
-pub mod csv_out;
-
+pub use csv_out::write_csv;
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
 pub use runner::{FinishedRun, build_car, headless_app, run_to_end};

@@ -15,8 +15,8 @@ use std::path::{Path, PathBuf};
 
 pub use paper_scenes::{PAPER_SCENES, paper_scene};
 
-use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
 use crate::driveline::RavRatios;
+use crate::driveline::{ConfigAnalysis, analyse_all, format_table1};
 use crate::files::{Existing, write_atomic};
 
 /// What a study produced.

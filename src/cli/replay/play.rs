@@ -32,10 +32,6 @@ pub(super) fn run(args: &PlayArgs) -> Result<(), Exit> {
             after_s: args.after,
             record: None,
         },
-        Some(crate::gui::playback::Playback::new(
-            replay,
-            file.to_path_buf(),
-            at_s,
-        )),
+        Some(crate::gui::Playback::new(replay, file.to_path_buf(), at_s)),
     ))
 }
