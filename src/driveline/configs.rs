@@ -109,7 +109,7 @@ pub struct BrakeAnalysis {
     /// Which way the brake moves W1 relative to IN, from `locked_ratio`.
     pub effect: BrakeEffect,
     /// Quasi-static torque moved to W1 (W1 torque minus W2 torque) per N m of brake torque, when the
-    /// car drives straight forward (derived in [`super::transfer`]).
+    /// car drives straight forward (derived in `driveline::transfer`).
     pub torque_transfer: f64,
 }
 

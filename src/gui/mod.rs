@@ -2,7 +2,7 @@
 //! keyboard input and egui panels as plugins on top.
 //!
 //! [`GuiPlugin`] carries the window's mode, drive or replay, so no plugin reads the World while it
-//! is built. Each frame's work runs in the ordered [`WindowSet`]s: input, then the physics run
+//! is built. Each frame's work runs in the ordered `WindowSet`s: input, then the physics run
 //! outside the fixed loop, then the car's drawn pose, then the camera that follows it, then the
 //! views drawn from both, so a frame never shows the camera a frame behind the car.
 
