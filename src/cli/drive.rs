@@ -4,7 +4,7 @@
 use super::Exit;
 use super::args::DriveArgs;
 use super::scenes::load_scenes;
-use super::window::{check_window_args, window_result};
+use super::window::{check_window_args, open_window};
 
 /// Opens the window; an existing `--record` file is refused before anything else, so it is kept.
 pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
@@ -25,15 +25,10 @@ pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
             ..Default::default()
         },
     };
-    let car = crate::sim::build_car(&scene)?;
-    window_result(crate::gui::run_window(
-        scene,
-        car,
-        crate::gui::DriveOptions {
-            screenshot: args.screenshot.clone(),
-            after_s: args.after,
-            record: args.record.clone(),
-        },
-        None,
-    ))
+    let options = crate::gui::DriveOptions {
+        screenshot: args.screenshot.clone(),
+        after_s: args.after,
+        record: args.record.clone(),
+    };
+    open_window(scene, options, None)
 }

@@ -19,8 +19,15 @@ pub(super) fn check_window_args(after_s: f64) -> Result<(), Exit> {
     Ok(())
 }
 
-/// The window's own exit as the command's.
-pub(super) fn window_result(exit: bevy::app::AppExit) -> Result<(), Exit> {
+/// Opens the window on `scene` (a drive, or a replay's first segment when `playback` is given) and
+/// returns when it closes, its exit as the command's.
+pub(super) fn open_window(
+    scene: crate::scene::Scene,
+    options: crate::gui::DriveOptions,
+    playback: Option<crate::gui::Playback>,
+) -> Result<(), Exit> {
+    let car = crate::sim::build_car(&scene)?;
+    let exit = crate::gui::run_window(scene, car, options, playback);
     if exit.is_success() {
         Ok(())
     } else {

@@ -214,6 +214,14 @@ impl Parts {
         })
     }
 
+    /// Adds the open bevel differential F1 between the carrier and the wheel shafts
+    /// (2 w_in = w_w1 + w_w2), the base of OD and of every TVD here.
+    pub fn add_open_differential(&mut self) {
+        let (input, w1, w2) = (self.input, self.w1, self.w2);
+        self.net
+            .add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
+    }
+
     /// Adds a TVD actuator (a brake or clutch) to the network.
     pub fn add_actuator(&mut self, f: FrictionElement) {
         let name = f.name.clone();

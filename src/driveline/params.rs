@@ -53,3 +53,12 @@ pub fn non_negative(field: &str, v: f64) -> Result<f64, ParamError> {
         Err(ParamError::new(field, v, "a finite number >= 0"))
     }
 }
+
+/// Checks that a value is a finite ratio greater than one (a speed-up gear, a ring/sun ratio).
+pub fn ratio_above_one(field: &str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() && v > 1.0 {
+        Ok(v)
+    } else {
+        Err(ParamError::new(field, v, "a finite ratio > 1"))
+    }
+}

@@ -239,57 +239,30 @@ impl ser::Serializer for &mut FiniteWalker {
     }
 }
 
-impl ser::SerializeSeq for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
-        self.next_element();
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> Result<(), Stop> {
-        self.end_elements();
-        Ok(())
-    }
+/// The element-wise compounds (sequences and tuples): each element gets the next index.
+macro_rules! elements {
+    ($($trait:ident :: $method:ident),* $(,)?) => {$(
+        impl ser::$trait for &mut FiniteWalker {
+            type Ok = ();
+            type Error = Stop;
+            fn $method<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
+                self.next_element();
+                value.serialize(&mut **self)
+            }
+            fn end(self) -> Result<(), Stop> {
+                self.end_elements();
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeTuple for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
-        self.next_element();
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> Result<(), Stop> {
-        self.end_elements();
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleStruct for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
-        self.next_element();
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> Result<(), Stop> {
-        self.end_elements();
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleVariant for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), Stop> {
-        self.next_element();
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> Result<(), Stop> {
-        self.end_elements();
-        Ok(())
-    }
-}
+elements!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field,
+);
 
 impl ser::SerializeMap for &mut FiniteWalker {
     type Ok = ();
@@ -307,32 +280,24 @@ impl ser::SerializeMap for &mut FiniteWalker {
     }
 }
 
-impl ser::SerializeStruct for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Stop> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), Stop> {
-        Ok(())
-    }
+/// The named-field compounds (structs and struct variants): each field extends the path.
+macro_rules! fields {
+    ($($trait:ident),* $(,)?) => {$(
+        impl ser::$trait for &mut FiniteWalker {
+            type Ok = ();
+            type Error = Stop;
+            fn serialize_field<T: ?Sized + Serialize>(
+                &mut self,
+                key: &'static str,
+                value: &T,
+            ) -> Result<(), Stop> {
+                self.field(key, value)
+            }
+            fn end(self) -> Result<(), Stop> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeStructVariant for &mut FiniteWalker {
-    type Ok = ();
-    type Error = Stop;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Stop> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), Stop> {
-        Ok(())
-    }
-}
+fields!(SerializeStruct, SerializeStructVariant);

@@ -3,9 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::paper_scenes::paper_scene;
 use super::vehicle_runs::{
-    actuator_label, engaged_actuator, final_steer_deg, fmt_opt, run_plan, study_scene, trajectory,
+    actuator_label, engaged_actuator, final_steer_deg, fmt_opt, run_paper_files, trajectory,
 };
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
@@ -31,13 +30,10 @@ pub struct CorneringCase {
 /// Runs the four cases, each its scene file run for [`DURATION_S`]; the driveline and its
 /// actuator are read from the scene.
 pub fn run() -> anyhow::Result<Vec<CorneringCase>> {
-    let runs = run_plan(CASE_FILES.to_vec(), |file| {
-        let kind = paper_scene(file).driveline.kind();
-        study_scene(file, format!("cornering-{}", kind.code()), DURATION_S)
-    })?;
+    let runs = run_paper_files(&CASE_FILES, "cornering", DURATION_S)?;
     Ok(runs
         .into_iter()
-        .map(|(_, result)| {
+        .map(|result| {
             let kind = result.scene.driveline.kind();
             CorneringCase {
                 kind,

@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::paper_scenes::paper_scene;
-use super::vehicle_runs::{fmt_opt, run_plan, study_scene};
+use super::vehicle_runs::{fmt_opt, run_paper_files};
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::plot::{Panel, Series, save_panels};
@@ -19,13 +18,10 @@ const CASE_FILES: [&str; 2] = ["sa_vs_od_5deg_sa", "sa_vs_od_5deg_od"];
 
 /// Runs SA and OD, each its scene file for [`DURATION_S`].
 pub fn run() -> anyhow::Result<Vec<(DrivelineKind, RunResult)>> {
-    let runs = run_plan(CASE_FILES.to_vec(), |file| {
-        let kind = paper_scene(file).driveline.kind();
-        study_scene(file, format!("sa-od-{}", kind.code()), DURATION_S)
-    })?;
+    let runs = run_paper_files(&CASE_FILES, "sa-od", DURATION_S)?;
     Ok(runs
         .into_iter()
-        .map(|(_, r)| (r.scene.driveline.kind(), r))
+        .map(|r| (r.scene.driveline.kind(), r))
         .collect())
 }
 

@@ -22,6 +22,21 @@ pub fn study_scene(file: &str, name: String, duration_s: f64) -> Scene {
     s
 }
 
+/// Runs each of the paper's scene `files` for `duration_s` on all cores, each named
+/// `<prefix>-<driveline>`; the results come back in the files' order.
+pub fn run_paper_files(
+    files: &[&str],
+    prefix: &str,
+    duration_s: f64,
+) -> anyhow::Result<Vec<RunResult>> {
+    let runs = run_plan(files.to_vec(), |file| {
+        let mut s = study_scene(file, String::new(), duration_s);
+        s.name = format!("{prefix}-{}", s.driveline.kind().code());
+        s
+    })?;
+    Ok(runs.into_iter().map(|(_, r)| r).collect())
+}
+
 /// The steer a scene ends up at (degrees), from its schedule.
 pub fn final_steer_deg(s: &Scene) -> f64 {
     let steer = &s.maneuver.steer_deg;

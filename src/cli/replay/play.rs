@@ -3,7 +3,7 @@
 use super::read_replay;
 use crate::cli::Exit;
 use crate::cli::args::PlayArgs;
-use crate::cli::window::{check_window_args, window_result};
+use crate::cli::window::{check_window_args, open_window};
 
 /// Opens the window on the replay's first segment; the file is read (and refused if broken)
 /// before the display is looked for.
@@ -21,17 +21,12 @@ pub(super) fn run(args: &PlayArgs) -> Result<(), Exit> {
             "--at {at_s}: not allowed (allowed: seconds into the replay, 0 or more)"
         )));
     }
-    let first = &replay.segments[0].header.scene;
-    let car = crate::sim::build_car(first)?;
-    let scene = first.clone();
-    window_result(crate::gui::run_window(
-        scene,
-        car,
-        crate::gui::DriveOptions {
-            screenshot: args.screenshot.clone(),
-            after_s: args.after,
-            record: None,
-        },
-        Some(crate::gui::Playback::new(replay, file.to_path_buf(), at_s)),
-    ))
+    let scene = replay.segments[0].header.scene.clone();
+    let options = crate::gui::DriveOptions {
+        screenshot: args.screenshot.clone(),
+        after_s: args.after,
+        record: None,
+    };
+    let playback = crate::gui::Playback::new(replay, file.to_path_buf(), at_s);
+    open_window(scene, options, Some(playback))
 }

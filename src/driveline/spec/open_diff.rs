@@ -1,7 +1,6 @@
 //! OD: an open bevel differential, no actuators.
 
 use super::super::layouts::{Driveline, Parts};
-use super::super::network::Constraint;
 use super::super::params::{ParamError, positive};
 use super::DrivelineSpec;
 
@@ -32,9 +31,7 @@ impl OpenDiffParams {
     pub fn build(&self, wheel_inertia_kgm2: f64) -> Result<Driveline, ParamError> {
         self.validate()?;
         let mut p = Parts::new(self.input_inertia_kgm2, wheel_inertia_kgm2)?;
-        p.net.add_constraint(Constraint::bevel_differential(
-            "diff F1", p.input, p.w1, p.w2,
-        ));
+        p.add_open_differential();
         Ok(p.finish(DrivelineSpec::OpenDiff(self.clone())))
     }
 }

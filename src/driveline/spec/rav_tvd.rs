@@ -5,7 +5,6 @@ use super::super::configs::RavConfig;
 use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::gearsets::{Member, RavRatios, ravigneaux_constraints};
 use super::super::layouts::{Driveline, Parts};
-use super::super::network::Constraint;
 use super::super::params::{ParamError, positive};
 use super::DrivelineSpec;
 
@@ -65,9 +64,8 @@ impl RavTvdParams {
         self.validate()?;
         let config = RavConfig::table1(self.config)?;
         let mut p = Parts::new(self.input_inertia_kgm2, wheel_inertia_kgm2)?;
-        let (input, w1, w2) = (p.input, p.w1, p.w2);
-        p.net
-            .add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
+        let (input, w1) = (p.input, p.w1);
+        p.add_open_differential();
         let b1 = p.net.add_shaft("b1", self.member_inertia_kgm2);
         let b2 = p.net.add_shaft("b2", self.member_inertia_kgm2);
         let shaft_of = |m: Member| {

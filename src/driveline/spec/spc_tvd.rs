@@ -4,7 +4,7 @@
 use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::layouts::{Driveline, Parts};
 use super::super::network::Constraint;
-use super::super::params::{ParamError, positive};
+use super::super::params::{ParamError, positive, ratio_above_one};
 use super::DrivelineSpec;
 
 /// The SPC-TVD's parameters.
@@ -42,13 +42,7 @@ impl SpcTvdParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         positive("input_inertia_kgm2", self.input_inertia_kgm2)?;
         positive("member_inertia_kgm2", self.member_inertia_kgm2)?;
-        if !(self.ratio_fast.is_finite() && self.ratio_fast > 1.0) {
-            return Err(ParamError::new(
-                "ratio_fast",
-                self.ratio_fast,
-                "a finite ratio > 1",
-            ));
-        }
+        ratio_above_one("ratio_fast", self.ratio_fast)?;
         if !(self.ratio_slow.is_finite() && self.ratio_slow > 0.0 && self.ratio_slow < 1.0) {
             return Err(ParamError::new(
                 "ratio_slow",
@@ -63,9 +57,8 @@ impl SpcTvdParams {
     pub fn build(&self, wheel_inertia_kgm2: f64) -> Result<Driveline, ParamError> {
         self.validate()?;
         let mut p = Parts::new(self.input_inertia_kgm2, wheel_inertia_kgm2)?;
-        let (input, w1, w2) = (p.input, p.w1, p.w2);
-        p.net
-            .add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
+        let (input, w1) = (p.input, p.w1);
+        p.add_open_differential();
         let d1 = p.net.add_shaft("d1", self.member_inertia_kgm2);
         let d2 = p.net.add_shaft("d2", self.member_inertia_kgm2);
         p.net

@@ -4,8 +4,7 @@
 use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::gearsets::planetary_constraint;
 use super::super::layouts::{Driveline, Parts};
-use super::super::network::Constraint;
-use super::super::params::{ParamError, positive};
+use super::super::params::{ParamError, positive, ratio_above_one};
 use super::DrivelineSpec;
 
 /// The STC-TVD's parameters.
@@ -42,13 +41,7 @@ impl StcTvdParams {
         positive("input_inertia_kgm2", self.input_inertia_kgm2)?;
         positive("member_inertia_kgm2", self.member_inertia_kgm2)?;
         positive("ring_radius_m", self.ring_radius_m)?;
-        if !(self.ring_sun_ratio.is_finite() && self.ring_sun_ratio > 1.0) {
-            return Err(ParamError::new(
-                "ring_sun_ratio",
-                self.ring_sun_ratio,
-                "a finite ratio > 1",
-            ));
-        }
+        ratio_above_one("ring_sun_ratio", self.ring_sun_ratio)?;
         self.actuator.validate("actuator")
     }
 
@@ -57,9 +50,8 @@ impl StcTvdParams {
     pub fn build(&self, wheel_inertia_kgm2: f64) -> Result<Driveline, ParamError> {
         self.validate()?;
         let mut p = Parts::new(self.input_inertia_kgm2, wheel_inertia_kgm2)?;
-        let (input, w1, w2) = (p.input, p.w1, p.w2);
-        p.net
-            .add_constraint(Constraint::bevel_differential("diff F1", input, w1, w2));
+        let (input, w1) = (p.input, p.w1);
+        p.add_open_differential();
         let s1 = p.net.add_shaft("s1", self.member_inertia_kgm2);
         let s2 = p.net.add_shaft("s2", self.member_inertia_kgm2);
         let ring = self.ring_radius_m;
