@@ -250,6 +250,74 @@ fn a_drive_with_resets_and_settings_changes_re_simulates_segment_by_segment() {
     assert!(d.starts_with("segment 3 (new parameters): t = "), "{d}");
 }
 
+/// Playback in the window re-simulates a drive in one app, segment after segment through restarts
+/// (not a fresh app per segment as `resimulate` does): each restart must hand the command to the
+/// replay from the new run's first tick, or a tick of the scene's timeline slips in.
+#[test]
+fn a_drive_re_simulates_in_one_app_through_restarts_fed_by_the_replay() {
+    use tvdsim::replay::{Recording, ReplayFeed, ReplayPlugin};
+    use tvdsim::sim::{
+        CommandSource, Restart, RunGeneration, SimStatus, StopAtTick, build_car, headless_app,
+    };
+
+    let replay = drive_with_a_reset_and_a_driveline_change();
+    let feed = |k: usize| {
+        let seg = &replay.segments[k];
+        (
+            ReplayFeed {
+                commands: seg.commands.clone(),
+            },
+            StopAtTick(seg.header.end_tick),
+        )
+    };
+    let first = &replay.segments[0].header.scene;
+    let (feed0, stop0) = feed(0);
+    let mut app = headless_app(first, build_car(first).unwrap(), |app| {
+        app.add_plugins(ReplayPlugin)
+            .insert_resource(Recording::new(replay.sample_every_ticks))
+            .insert_resource(CommandSource::Replay)
+            .insert_resource(feed0)
+            .insert_resource(stop0);
+    });
+    let run_out = |app: &mut App| {
+        for _ in 0..10_000 {
+            app.update();
+            let w = app.world();
+            if w.resource::<SimStatus>().finished && w.resource::<RunGeneration>().0 > 0 {
+                return;
+            }
+        }
+        panic!("the segment never ended");
+    };
+    run_out(&mut app);
+    for k in 1..replay.segments.len() {
+        let seg = &replay.segments[k];
+        let generation = app.world().resource::<RunGeneration>().0;
+        let (f, stop) = feed(k);
+        app.insert_resource(f).insert_resource(stop);
+        app.world_mut().write_message(
+            Restart::new(
+                seg.header.scene.clone(),
+                build_car(&seg.header.scene).unwrap(),
+                seg.header.cause,
+            )
+            .with_source(CommandSource::Replay),
+        );
+        while app.world().resource::<RunGeneration>().0 == generation {
+            app.update();
+        }
+        run_out(&mut app);
+    }
+    let recorded = app.world().resource::<Recording>();
+    let samples: Vec<_> = recorded
+        .segments
+        .iter()
+        .map(|s| s.samples.clone())
+        .collect();
+    assert_eq!(samples.len(), replay.segments.len());
+    assert_eq!(first_divergence(&replay, &samples), None);
+}
+
 #[test]
 fn a_version_1_file_still_reads_as_one_segment() {
     let replay = Replay::read(Path::new("tests/fixtures/v1_rav_step_steer.tvdr")).unwrap();

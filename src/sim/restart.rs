@@ -23,16 +23,26 @@ pub struct Restart {
     pub car: Car,
     /// What asked for the run.
     pub cause: RunCause,
+    /// Who writes the new run's command from its first tick.
+    pub source: CommandSource,
 }
 
 impl Restart {
-    /// A restart with `car` on `scene`, its settings derived from the scene.
+    /// A restart with `car` on `scene`, its settings derived from the scene; the scene's maneuver
+    /// drives it until something takes over (a driver does by writing [`CommandSource::Driver`]).
     pub fn new(scene: Scene, car: Car, cause: RunCause) -> Self {
         Self {
             settings: SimSettings::new(scene),
             car,
             cause,
+            source: CommandSource::Timeline,
         }
+    }
+
+    /// The same restart, its command written by `source` from the first tick (a replay's next
+    /// segment is fed by the replay, never by the timeline for a tick).
+    pub fn with_source(self, source: CommandSource) -> Self {
+        Self { source, ..self }
     }
 }
 
@@ -126,8 +136,8 @@ pub(super) fn restart(
         for mut c in &mut rapier_config {
             c.physics_pipeline_active = false;
         }
-        // A new scene's maneuver plays out unless something takes over again.
-        *source = CommandSource::Timeline;
+        // The new run's writer from its first tick: the timeline unless the restart names another.
+        *source = r.source;
         *command = DriveCommand::default();
         pending.0 = Some(r);
         return;

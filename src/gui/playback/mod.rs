@@ -14,7 +14,6 @@ mod panel;
 mod systems;
 mod timeline;
 
-use bevy::app::RunFixedMainLoopSystems;
 use bevy::prelude::*;
 use bevy_egui::EguiPrimaryContextPass;
 
@@ -33,10 +32,6 @@ impl Plugin for PlaybackPlugin {
     fn build(&self, app: &mut App) {
         app.insert_resource(self.playback.clone())
             .add_systems(Startup, systems::feed_first_segment)
-            .add_systems(
-                RunFixedMainLoop,
-                systems::claim_command.in_set(RunFixedMainLoopSystems::BeforeFixedMainLoop),
-            )
             .add_systems(
                 FixedUpdate,
                 systems::compare_sample.in_set(SimSystems::Sampled),

@@ -20,13 +20,9 @@ pub(super) fn feed_first_segment(mut commands: Commands, pb: Res<Playback>) {
     let (feed, stop) = pb.feed(0);
     commands.insert_resource(feed);
     commands.insert_resource(stop);
-}
-
-/// Every restart hands the command back to the scene's timeline; during playback only the
-/// recorded commands may write it, so the source is taken back before any tick of the frame runs
-/// (the seek's run-ahead and the single step run theirs later in the frame).
-pub(super) fn claim_command(mut source: ResMut<CommandSource>) {
-    source.set_if_neq(CommandSource::Replay);
+    // Only the recording writes the command, from the first tick; each later segment's restart
+    // names the replay as its source too.
+    commands.insert_resource(CommandSource::Replay);
 }
 
 /// Restarts the simulation on segment `k`, then runs ahead to `tick`.
@@ -46,11 +42,10 @@ fn start_segment(
             return;
         }
     };
-    restarts.write(Restart::new(
-        seg.header.scene.clone(),
-        car,
-        seg.header.cause,
-    ));
+    restarts.write(
+        Restart::new(seg.header.scene.clone(), car, seg.header.cause)
+            .with_source(CommandSource::Replay),
+    );
     let (feed, stop) = pb.feed(k);
     commands.insert_resource(feed);
     commands.insert_resource(stop);
