@@ -22,6 +22,17 @@ use super::params::ParamError;
 /// driveline takes the vehicle's `wheel_inertia_kgm2` instead.
 pub const PAPER_WHEEL_INERTIA_KGM2: f64 = 2.70;
 
+/// The paper's input shaft (differential carrier and what is tied to it), Table 2:
+/// I_in = 0.18 kg m^2; every driveline's default.
+pub const PAPER_INPUT_INERTIA_KGM2: f64 = 0.18;
+
+/// The paper's brake members (I_b1 = I_b2 = 0.01 kg m^2, Table 2); the default of every TVD's
+/// actuated members (brake members, clutch drums, planetary suns).
+pub const PAPER_MEMBER_INERTIA_KGM2: f64 = 0.01;
+
+/// The paper's Ravigneaux ring radius R_r = 60 mm; the STC-TVD's rings take the same size.
+pub const PAPER_RING_RADIUS_M: f64 = 0.060;
+
 /// One driveline and its parameters. In a scene: `driveline: (kind: Rav-TVD, config: 2, ...)`,
 /// the `kind` first and that kind's fields beside it (see `scene::driveline`).
 #[derive(Debug, Clone, PartialEq)]

@@ -2,7 +2,7 @@
 
 use super::super::layouts::{Driveline, Parts};
 use super::super::params::{ParamError, positive};
-use super::DrivelineSpec;
+use super::{DrivelineSpec, PAPER_INPUT_INERTIA_KGM2};
 
 /// The open differential's parameters.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -15,7 +15,7 @@ pub struct OpenDiffParams {
 impl Default for OpenDiffParams {
     fn default() -> Self {
         Self {
-            input_inertia_kgm2: 0.18,
+            input_inertia_kgm2: PAPER_INPUT_INERTIA_KGM2,
         }
     }
 }

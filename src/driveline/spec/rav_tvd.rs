@@ -6,7 +6,9 @@ use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::gearsets::{Member, RavRatios, ravigneaux_constraints};
 use super::super::layouts::{Driveline, Parts};
 use super::super::params::{ParamError, positive};
-use super::DrivelineSpec;
+use super::{
+    DrivelineSpec, PAPER_INPUT_INERTIA_KGM2, PAPER_MEMBER_INERTIA_KGM2, PAPER_RING_RADIUS_M,
+};
 
 /// The Rav-TVD's parameters. Defaults are the paper's Table 2 (equation-7 check) values.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -29,9 +31,9 @@ pub struct RavTvdParams {
 impl Default for RavTvdParams {
     fn default() -> Self {
         Self {
-            input_inertia_kgm2: 0.18,
-            member_inertia_kgm2: 0.01,
-            ring_radius_m: 0.060,
+            input_inertia_kgm2: PAPER_INPUT_INERTIA_KGM2,
+            member_inertia_kgm2: PAPER_MEMBER_INERTIA_KGM2,
+            ring_radius_m: PAPER_RING_RADIUS_M,
             ratios: RavRatios::PAPER,
             config: 2,
             actuator: FrictionLaw::default(),

@@ -3,7 +3,7 @@
 use super::super::layouts::{Driveline, Parts};
 use super::super::network::Constraint;
 use super::super::params::{ParamError, positive};
-use super::DrivelineSpec;
+use super::{DrivelineSpec, PAPER_INPUT_INERTIA_KGM2};
 
 /// The solid axle's parameters.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -16,7 +16,7 @@ pub struct SolidAxleParams {
 impl Default for SolidAxleParams {
     fn default() -> Self {
         Self {
-            input_inertia_kgm2: 0.18,
+            input_inertia_kgm2: PAPER_INPUT_INERTIA_KGM2,
         }
     }
 }

@@ -5,7 +5,7 @@ use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::layouts::{Driveline, Parts};
 use super::super::network::Constraint;
 use super::super::params::{ParamError, positive, ratio_above_one};
-use super::DrivelineSpec;
+use super::{DrivelineSpec, PAPER_INPUT_INERTIA_KGM2, PAPER_MEMBER_INERTIA_KGM2};
 
 /// The SPC-TVD's parameters.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -28,8 +28,8 @@ pub struct SpcTvdParams {
 impl Default for SpcTvdParams {
     fn default() -> Self {
         Self {
-            input_inertia_kgm2: 0.18,
-            member_inertia_kgm2: 0.01,
+            input_inertia_kgm2: PAPER_INPUT_INERTIA_KGM2,
+            member_inertia_kgm2: PAPER_MEMBER_INERTIA_KGM2,
             ratio_fast: 1.15,
             ratio_slow: 0.85,
             actuator: FrictionLaw::default(),

@@ -5,7 +5,9 @@ use super::super::friction::{FrictionElement, FrictionLaw};
 use super::super::gearsets::planetary_constraint;
 use super::super::layouts::{Driveline, Parts};
 use super::super::params::{ParamError, positive, ratio_above_one};
-use super::DrivelineSpec;
+use super::{
+    DrivelineSpec, PAPER_INPUT_INERTIA_KGM2, PAPER_MEMBER_INERTIA_KGM2, PAPER_RING_RADIUS_M,
+};
 
 /// The STC-TVD's parameters.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -26,9 +28,9 @@ pub struct StcTvdParams {
 impl Default for StcTvdParams {
     fn default() -> Self {
         Self {
-            input_inertia_kgm2: 0.18,
-            member_inertia_kgm2: 0.01,
-            ring_radius_m: 0.060,
+            input_inertia_kgm2: PAPER_INPUT_INERTIA_KGM2,
+            member_inertia_kgm2: PAPER_MEMBER_INERTIA_KGM2,
+            ring_radius_m: PAPER_RING_RADIUS_M,
             ring_sun_ratio: 4.0,
             actuator: FrictionLaw::default(),
         }
