@@ -346,3 +346,71 @@ fn plot_draws_a_heatmap_of_a_results_column_over_two_parameters() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("not a swept parameter"));
 }
+
+/// A plan over a maneuver scene puts the maneuver's metrics in the table, one column each, equal
+/// to what `tvdsim run --json` reports for the same point's scene.
+#[test]
+fn a_maneuver_sweep_has_the_maneuver_metrics_as_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/maneuvers/step_steer.ron");
+    let plan = format!(
+        "Sweep(base: {:?}, parameters: [(path: \"vehicle.steering_ratio\", values: [14.0, 18.0])])",
+        base.to_str().unwrap()
+    );
+    std::fs::write(dir.path().join("m.sweep.ron"), plan).unwrap();
+    ok(&tvdsim(
+        dir.path(),
+        &["sweep", "m.sweep.ron", "--out", "m"],
+        &[],
+    ));
+    let csv = results(&dir.path().join("m"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let cell = |row: usize, col: &str| -> f64 {
+        let k = header
+            .iter()
+            .position(|c| *c == col)
+            .unwrap_or_else(|| panic!("{col} missing: {header:?}"));
+        csv.lines()
+            .nth(row + 1)
+            .unwrap()
+            .split(',')
+            .nth(k)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    for col in [
+        "metrics.steady_lateral_accel_mps2",
+        "metrics.steady_yaw_gain_degps_per_deg",
+        "metrics.yaw_rate_response_time_s",
+        "metrics.yaw_rate_overshoot_pct",
+    ] {
+        assert!(
+            cell(0, col).is_finite() && cell(1, col).is_finite(),
+            "{col}: {csv}"
+        );
+    }
+    // The same steering-wheel step through a quicker rack turns the road wheels further.
+    assert!(
+        cell(0, "metrics.steady_lateral_accel_mps2") > cell(1, "metrics.steady_lateral_accel_mps2"),
+        "{csv}"
+    );
+    // The second point's scene run on its own reports the same metrics.
+    let scene = std::fs::read_to_string(&base).unwrap().replacen(
+        "Scene(",
+        "Scene(\n    vehicle: (steering_ratio: 18.0),",
+        1,
+    );
+    std::fs::write(dir.path().join("point1.ron"), scene).unwrap();
+    let out = ok(&tvdsim(dir.path(), &["run", "point1.ron", "--json"], &[]))
+        .stdout
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    for name in ["steady_lateral_accel_mps2", "yaw_rate_response_time_s"] {
+        assert_eq!(
+            v["metrics"][name].as_f64().unwrap(),
+            cell(1, &format!("metrics.{name}")),
+            "{name}"
+        );
+    }
+}
