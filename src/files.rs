@@ -6,6 +6,54 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// The largest text input (a scene, a sweep plan, a .tir file) the readers take: 1 MiB. The
+/// shipped scenes are 1 to 3 KB, the plans 2 KB, the largest .tir files (Chrono's, TNO's
+/// examples) 20 to 60 KB; the readers hold about 40 bytes per character while they place errors
+/// at line and column, so this bounds what a hostile file can make them allocate (about 40 MiB).
+pub const MAX_TEXT_BYTES: usize = 1 << 20;
+
+/// Reads a text input whole, refusing one larger than [`MAX_TEXT_BYTES`] before reading it (and
+/// one that grows past it while being read), a folder, and one that is not UTF-8; the error says
+/// which and what is allowed (the caller names the file).
+pub fn read_text(path: &Path) -> io::Result<String> {
+    let file = File::open(path)?;
+    let meta = file.metadata()?;
+    if meta.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "is a folder, not a file",
+        ));
+    }
+    let too_big = |n: u64| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!(
+                "is {n} bytes or more; a text input may be at most {MAX_TEXT_BYTES} bytes (1 MiB)"
+            ),
+        )
+    };
+    if meta.len() > MAX_TEXT_BYTES as u64 {
+        return Err(too_big(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    io::Read::read_to_end(
+        &mut io::Read::take(file, MAX_TEXT_BYTES as u64 + 1),
+        &mut bytes,
+    )?;
+    if bytes.len() > MAX_TEXT_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!(
+                "is not UTF-8 text (invalid byte at offset {}): not a text file",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
 /// What to do when the destination exists already.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {

@@ -240,6 +240,23 @@ impl Replay {
                 "the header lists no segment: nothing to replay".into(),
             ));
         }
+        if header.sample_every_ticks == 0 {
+            return Err(r.error(
+                header_at,
+                "the header's sample_every_ticks is 0 (allowed: 1 or more ticks)".into(),
+            ));
+        }
+        // A replay is a scene file someone else wrote, in other clothes: its scenes pass the
+        // same validation as a scene file, so a crafted header (with a valid checksum) cannot
+        // run what a scene file could not.
+        for (k, seg) in header.segments.iter().enumerate() {
+            crate::scene::validate_scene(&seg.scene).map_err(|e| {
+                r.error(
+                    header_at,
+                    format!("the header's segment {k} has a scene that is not valid: {e}"),
+                )
+            })?;
+        }
         let mut segments = Vec::with_capacity(header.segments.len().min(1024));
         for seg in header.segments {
             let (commands, samples) = r.records()?;

@@ -65,7 +65,7 @@ pub fn ron_options() -> Options {
 /// file's folder, and the tire file is read: a missing, unreadable or unusable one is an error at
 /// the `tire.file` field (the tire's own message names its file, line and key).
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let text = crate::files::read_text(path).map_err(|e| SceneError {
         path: path.to_path_buf(),
         line: 0,
         column: 0,
@@ -111,8 +111,26 @@ fn with_files_from(mut scene: Scene, dir: &Path) -> Scene {
 /// Parses and validates scene text; `path` is used for error messages and the default name (the
 /// file stem, when the scene's `name` is empty).
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    text_size(text, path)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     parse_lexed(&Lexed::new(text), path)
+}
+
+/// Text longer than [`crate::files::MAX_TEXT_BYTES`] is refused before it is lexed (the lexer
+/// holds about 40 bytes per character).
+pub(crate) fn text_size(text: &str, path: &Path) -> Result<(), SceneError> {
+    let max = crate::files::MAX_TEXT_BYTES;
+    if text.len() <= max {
+        return Ok(());
+    }
+    Err(SceneError {
+        path: path.to_path_buf(),
+        line: 0,
+        column: 0,
+        field: FILE_FIELD.to_string(),
+        message: format!("the text is {} bytes", text.len()),
+        allowed: format!("at most {max} bytes (1 MiB; a scene or plan is a few KB)"),
+    })
 }
 
 fn parse_lexed(lexed: &Lexed<'_>, path: &Path) -> Result<Scene, SceneError> {

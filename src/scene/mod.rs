@@ -30,6 +30,7 @@ pub use crate::vehicle::{ControlMode, ControlSpec};
 pub use course::{CONE_RADIUS_M, CONE_SPACING_M, CarOutline, Cone, Course, Lane, Side};
 pub use driveline::upgrade_old_drivelines;
 pub use hints::{driveline_kinds, outcomes};
+pub(crate) use load::text_size;
 pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
 pub use maneuvers::{
     DoubleLaneChange, LAUNCH_ACCEL_MPS2, LAUNCH_SETTLE_S, ManeuverKind, SineWithDwell,
@@ -43,4 +44,6 @@ pub use tire::{
     BUILTIN_LKY, NOMINAL_LOAD_BAND, RADIUS_TOLERANCE, TireFitWarning, TireScaling, builtin_tire,
     tire_fit_warnings,
 };
-pub use validate::{FieldError, validate_scene};
+pub use validate::{
+    FieldError, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEP_S, MAX_TICKS, MIN_STEP_S, validate_scene,
+};

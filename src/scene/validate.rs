@@ -12,6 +12,24 @@ use super::schema::{Scene, Schedule};
 use super::tire::FactorRange;
 use crate::vehicle::{Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, SurfaceSpec};
 
+/// The longest measured part a scene may ask for (s): an hour, the longest test drive a run
+/// models (the standard maneuvers take seconds, a steady-state circle a few minutes).
+pub const MAX_DURATION_S: f64 = 3600.0;
+/// The longest launch before t = 0 (s): ten minutes; a maneuver's own launch needs well under a
+/// minute ([`super::min_launch_s`]), so more is a typo, and unbounded it would make a run endless.
+pub const MAX_LAUNCH_S: f64 = 600.0;
+/// The finest physics step (s): 0.1 ms, far below the tire's relaxation time constants
+/// (milliseconds at speed: Pacejka, *Tyre and Vehicle Dynamics*, ch. 7).
+pub const MIN_STEP_S: f64 = 1e-4;
+/// The coarsest physics step (s): 10 ms; above it the wheel-spin dynamics of the explicit
+/// integration are unstable.
+pub const MAX_STEP_S: f64 = 0.01;
+/// The most physics ticks one run may take: the longest launch and measured part at the finest
+/// step, (600 + 3600) s / 0.1 ms = 42 million, a few hours of computing. The limits above already
+/// imply it; it is checked on its own so that widening one of them cannot make a billion-tick
+/// run pass unnoticed.
+pub const MAX_TICKS: u64 = 42_000_000;
+
 /// A semantic problem with one field of a parsed scene (no position: see [`SceneError`](super::SceneError)).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FieldError {
@@ -204,13 +222,44 @@ pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
     surface(field!(s.surface))?;
 
     let (name, &x) = field!(s.duration_s);
-    range(name, x, x > 0.0 && x <= 3600.0, "0 < duration_s <= 3600 s")?;
+    range(
+        name,
+        x,
+        x > 0.0 && x <= MAX_DURATION_S,
+        format!(
+            "0 < duration_s <= {MAX_DURATION_S} s (an hour: the longest test drive a run models)"
+        ),
+    )?;
     let (name, &x) = field!(s.step_s);
     range(
         name,
         x,
-        (1e-4..=0.01).contains(&x),
-        "0.0001 <= step_s <= 0.01 s",
+        (MIN_STEP_S..=MAX_STEP_S).contains(&x),
+        format!(
+            "{MIN_STEP_S} <= step_s <= {MAX_STEP_S} s (finer adds nothing to the tire's \
+             relaxation dynamics; coarser is unstable for the wheel spin)"
+        ),
+    )?;
+    let (name, &x) = field!(s.maneuver.launch_s);
+    range(
+        name,
+        x,
+        (0.0..=MAX_LAUNCH_S).contains(&x),
+        format!(
+            "0 <= launch_s <= {MAX_LAUNCH_S} s (ten minutes; the slowest launch a maneuver \
+             needs is well under a minute)"
+        ),
+    )?;
+    let ticks = (s.maneuver.launch_s + s.duration_s) / s.step_s;
+    range(
+        "step_s",
+        s.step_s,
+        ticks <= MAX_TICKS as f64,
+        format!(
+            "(launch_s + duration_s) / step_s <= {MAX_TICKS} ticks (here {ticks:.0}): an hour \
+             and its launch at the finest step; more would run for hours and hold a CSV of \
+             gigabytes"
+        ),
     )?;
     if let (name, &Some(turn)) = field!(s.stop_after_turn_deg) {
         range(
@@ -221,8 +270,6 @@ pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
         )?;
     }
 
-    let (name, &x) = field!(s.maneuver.launch_s);
-    range(name, x, x >= 0.0, "launch_s >= 0 s")?;
     schedule(field!(s.maneuver.target_speed_kmh), 0.0, 250.0, "km/h")?;
     schedule(field!(s.maneuver.steer_deg), -45.0, 45.0, "degrees")?;
     schedule(field!(s.maneuver.actuator1_n), 0.0, 50_000.0, "N")?;

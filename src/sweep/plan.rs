@@ -156,7 +156,7 @@ struct Block {
 
 /// Reads and validates a plan file.
 pub fn load_plan(path: &Path) -> Result<SweepPlan, PlanError> {
-    let text = std::fs::read_to_string(path).map_err(|e| PlanError {
+    let text = crate::files::read_text(path).map_err(|e| PlanError {
         path: path.to_path_buf(),
         line: 0,
         column: 0,
@@ -170,6 +170,7 @@ pub fn load_plan(path: &Path) -> Result<SweepPlan, PlanError> {
 /// Parses and validates plan text; `path_for_messages` names it in errors, and its folder is the
 /// one a relative base scene or tire file is found in.
 pub fn parse_plan(text: &str, path_for_messages: &Path) -> Result<SweepPlan, PlanError> {
+    crate::scene::text_size(text, path_for_messages)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     Parser {
         text: PlanText::new(text),
@@ -325,8 +326,14 @@ impl Parser<'_> {
             for p in params {
                 let i = next_path.next().unwrap_or(0);
                 let at = self.text.at(i);
+                // An empty path has no field to name: the error is about the plan's own field.
+                let field = if p.path.is_empty() {
+                    "parameters.path"
+                } else {
+                    &p.path
+                };
                 let resolved = paths::resolve(&tree, &p.path)
-                    .map_err(|e| self.err(at, &p.path, e.message, e.allowed))?;
+                    .map_err(|e| self.err(at, field, e.message, e.allowed))?;
                 if let Some(q) = parameters.iter().find(|q| q.resolved == resolved) {
                     return Err(self.err(
                         at,
@@ -706,16 +713,27 @@ impl SweepPlan {
                 format!("at most {MAX_POINTS}"),
             )
         };
+        // Every combination has at least as many points as its longest parameter, so a count
+        // beyond the limit is refused here, before its values are made (a count of 10^19 would
+        // otherwise ask for that many values at once).
+        if let Some(p) = ps.iter().find(|p| p.form.count() > MAX_POINTS) {
+            return Err(self.err(
+                p.at,
+                &p.written,
+                format!("the parameter asks for {} values", p.form.count()),
+                format!("a count of at most {MAX_POINTS} (the most points a plan may expand to)"),
+            ));
+        }
         let out: Vec<Assignment> = match b.combine {
             Combine::Grid => {
-                let lists: Vec<Vec<ParameterValue>> = ps.iter().map(|p| p.form.values()).collect();
                 let mut n = 1usize;
-                for l in &lists {
+                for p in ps {
                     n = n
-                        .checked_mul(l.len())
+                        .checked_mul(p.form.count())
                         .filter(|&n| n <= MAX_POINTS)
                         .ok_or_else(|| too_many(MAX_POINTS + 1))?;
                 }
+                let lists: Vec<Vec<ParameterValue>> = ps.iter().map(|p| p.form.values()).collect();
                 // An odometer: the last digit turns fastest.
                 (0..n)
                     .map(|mut k| {

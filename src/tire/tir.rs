@@ -134,6 +134,29 @@ pub enum TirError {
         /// The file's path as shown in messages.
         path: String,
     },
+    /// The values parse and are each finite, but together make the Magic Formula non-finite
+    /// somewhere in the tire's operating range (e.g. `PKX3 = 4294967296`: `exp(PKX3 dfz)`
+    /// overflows), which would put a NaN into the car's state at the first tick.
+    #[error(
+        "{path}:{line}: key {key}: {value} makes the Magic Formula non-finite ({at}; allowed: \
+         coefficients whose forces are finite for loads of {lo} to {hi} x FNOMIN, slip ratios \
+         -1 to 1, slip angles -0.5 to 0.5 rad and camber -0.1 to 0.1 rad)",
+        lo = PROBE_LOAD_FACTORS[0],
+        hi = PROBE_LOAD_FACTORS[PROBE_LOAD_FACTORS.len() - 1]
+    )]
+    NonFiniteModel {
+        /// The file's path as shown in messages.
+        path: String,
+        /// 1-based line number of the key (0 when no single key is to blame).
+        line: usize,
+        /// The key whose neutral value (0, or 1 for a scaling factor) makes the forces finite
+        /// again, upper case; `<coefficients>` when no single key does.
+        key: String,
+        /// The key's value.
+        value: f64,
+        /// Where the forces went non-finite, in words.
+        at: String,
+    },
     /// A key the model uses appears twice (which one was meant is unknowable).
     #[error("{path}:{line}: key {key} is defined again (first on line {first_line})")]
     DuplicateKey {
@@ -751,6 +774,74 @@ impl<'a> Parsed<'a> {
     }
 }
 
+/// The loads the Magic Formula is probed at when a file is read, as multiples of FNOMIN: a wheel
+/// nearly off the ground to one carrying three times its nominal load (the outer wheels of a car
+/// cornering at its limit carry about 1.5-2 times theirs: Milliken and Milliken, *Race Car
+/// Vehicle Dynamics*, ch. 18).
+const PROBE_LOAD_FACTORS: [f64; 5] = [0.05, 0.5, 1.0, 2.0, 3.0];
+/// Slip ratios probed: locked to spinning at twice the road speed (the model's range, ch. 4 of
+/// Pacejka, *Tyre and Vehicle Dynamics*).
+const PROBE_KAPPAS: [f64; 5] = [-1.0, -0.1, 0.0, 0.05, 1.0];
+/// Slip angles probed (rad), up to about 29 degrees, beyond a tire's peak.
+const PROBE_ALPHAS_RAD: [f64; 5] = [-0.5, -0.05, 0.0, 0.1, 0.5];
+/// Camber angles probed (rad), about 6 degrees each way (static camber plus roll camber).
+const PROBE_GAMMAS_RAD: [f64; 3] = [-0.1, 0.0, 0.1];
+
+/// The first probe point (in words) where the combined-slip forces of `c` are not finite.
+fn non_finite_at(c: &MfCoefficients) -> Option<String> {
+    for load in PROBE_LOAD_FACTORS {
+        let fz_n = load * c.fnomin_n;
+        for kappa in PROBE_KAPPAS {
+            for alpha in PROBE_ALPHAS_RAD {
+                for gamma in PROBE_GAMMAS_RAD {
+                    let f = super::magic_formula::combined_forces(c, fz_n, kappa, alpha, gamma);
+                    let values = [f.fx_n, f.fy_n, f.mu_x, f.mu_y, f.kx_n, f.ky_n_per_rad];
+                    if values.iter().any(|v| !v.is_finite()) {
+                        return Some(format!(
+                            "Fx = {}, Fy = {} N at Fz = {fz_n} N, slip ratio {kappa}, slip angle \
+                             {alpha} rad, camber {gamma} rad",
+                            f.fx_n, f.fy_n
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The error for coefficients whose forces are non-finite at `at`: names the first key (in the
+/// file's table order) whose neutral value (0, or 1 for a scaling factor, or the built-in set's
+/// for a required key) makes them finite everywhere.
+fn blame(c: &MfCoefficients, parsed: &Parsed<'_>, path: &str, at: String) -> TirError {
+    let builtin = MfCoefficients::default();
+    for field in FIELDS {
+        let mut trial = c.clone();
+        let value = *(field.slot)(&mut trial);
+        *(field.slot)(&mut trial) = match field.kind {
+            Kind::Required => *(field.slot)(&mut builtin.clone()),
+            Kind::Optional => 0.0,
+            Kind::Scaling => 1.0,
+        };
+        if non_finite_at(&trial).is_none() {
+            return TirError::NonFiniteModel {
+                path: path.to_owned(),
+                line: parsed.entries.get(field.key).map_or(0, |e| e.line),
+                key: field.key.to_owned(),
+                value,
+                at,
+            };
+        }
+    }
+    TirError::NonFiniteModel {
+        path: path.to_owned(),
+        line: 0,
+        key: "<coefficients>".to_owned(),
+        value: f64::NAN,
+        at,
+    }
+}
+
 /// Every coefficient zero; the parser overwrites each field from the table, so nothing from
 /// [`MfCoefficients::default`] can leak into a parsed file.
 fn zeroed() -> MfCoefficients {
@@ -767,6 +858,19 @@ fn zeroed() -> MfCoefficients {
 impl MfCoefficients {
     /// Parses the text of a `.tir` file; `path_for_messages` only names the file in errors.
     pub fn from_tir_str(text: &str, path_for_messages: &str) -> Result<Self, TirError> {
+        if text.len() > crate::files::MAX_TEXT_BYTES {
+            return Err(TirError::Io {
+                path: path_for_messages.to_owned(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!(
+                        "the text is {} bytes; a .tir file may be at most {} bytes (1 MiB)",
+                        text.len(),
+                        crate::files::MAX_TEXT_BYTES
+                    ),
+                ),
+            });
+        }
         let parsed = Parsed::new(text, path_for_messages)?;
         let required = FIELDS.iter().filter(|f| f.kind == Kind::Required);
         if required
@@ -808,6 +912,9 @@ impl MfCoefficients {
         if c.tyre_side == TyreSide::Right {
             c.mirror_side();
         }
+        if let Some(at) = non_finite_at(&c) {
+            return Err(blame(&c, &parsed, path_for_messages, at));
+        }
         Ok(c)
     }
 
@@ -815,7 +922,7 @@ impl MfCoefficients {
     pub fn from_tir_file(path: impl AsRef<Path>) -> Result<Self, TirError> {
         let path = path.as_ref();
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| TirError::Io {
+        let text = crate::files::read_text(path).map_err(|source| TirError::Io {
             path: shown.clone(),
             source,
         })?;
