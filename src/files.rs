@@ -54,6 +54,50 @@ pub fn read_text(path: &Path) -> io::Result<String> {
     })
 }
 
+/// The longest file stem [`safe_file_stem`] gives, in bytes: 255 (the limit of a file name on
+/// ext4, XFS, APFS and NTFS) minus room for what is added to it (`-seg12.csv`, and the
+/// `.<name>.<pid>.tmp` of [`write_atomic`]'s temporary file).
+pub const MAX_FILE_STEM_BYTES: usize = 200;
+
+/// Names Windows reserves in every folder, with any extension (`CON.csv` is the console): a stem
+/// equal to one of them (in any case) gets a `_` in front.
+const RESERVED_STEMS: &[&str] = &[
+    "CON", "PRN", "AUX", "NUL", "COM1", "COM2", "COM3", "COM4", "COM5", "COM6", "COM7", "COM8",
+    "COM9", "LPT1", "LPT2", "LPT3", "LPT4", "LPT5", "LPT6", "LPT7", "LPT8", "LPT9",
+];
+
+/// A name from a file a user was handed (a scene's name, a tire's) made into one safe file stem
+/// inside the output folder, the one function every such name goes through: ASCII letters,
+/// digits, `-` and `_` are kept and every other character (path separators, `.`, control
+/// characters, spaces, non-ASCII) becomes `_`, so the stem can neither leave the folder (`..`,
+/// `/abs`, `C:\`) nor be hidden; an empty name is `unnamed`; a reserved device name gets a `_`
+/// in front; a name longer than [`MAX_FILE_STEM_BYTES`] is cut and ends in the CRC-32 of the
+/// whole name, so two long names that differ only at the end stay two files.
+pub fn safe_file_stem(name: &str) -> String {
+    let mut stem: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if stem.is_empty() {
+        stem = "unnamed".into();
+    }
+    if RESERVED_STEMS.iter().any(|r| r.eq_ignore_ascii_case(&stem)) {
+        stem.insert(0, '_');
+    }
+    if stem.len() > MAX_FILE_STEM_BYTES {
+        // The stem is ASCII by now, so any byte index is a character boundary.
+        stem.truncate(MAX_FILE_STEM_BYTES - 9);
+        stem.push_str(&format!("-{:08x}", crc32fast::hash(name.as_bytes())));
+    }
+    stem
+}
+
 /// What to do when the destination exists already.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {
@@ -120,6 +164,84 @@ fn already_exists(path: &Path) -> io::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The stem as a path inside `out`: one component, right below it.
+    fn stays_inside(stem: &str) -> bool {
+        let p = Path::new("out").join(format!("{stem}.csv"));
+        p.parent() == Some(Path::new("out")) && stem.len() <= MAX_FILE_STEM_BYTES
+    }
+
+    #[test]
+    fn a_name_with_dot_dot_and_separators_cannot_leave_the_output_folder() {
+        for name in [
+            "../../x",
+            "..",
+            ".",
+            "a/../../b",
+            "..\\..\\win",
+            "/etc/passwd",
+            "C:\\x",
+        ] {
+            let stem = safe_file_stem(name);
+            assert!(stays_inside(&stem), "{name:?} -> {stem:?}");
+            assert!(
+                !stem.contains(['/', '\\', '.', ':']),
+                "{name:?} -> {stem:?}"
+            );
+        }
+        assert_eq!(safe_file_stem("../../x"), "______x");
+        assert_eq!(safe_file_stem("/etc/passwd"), "_etc_passwd");
+    }
+
+    #[test]
+    fn control_characters_and_non_ascii_become_underscores() {
+        assert_eq!(safe_file_stem("a\u{0}b\n\u{1b}[31m"), "a_b___31m");
+        assert_eq!(safe_file_stem("Lenkwinkel ü"), "Lenkwinkel__");
+    }
+
+    #[test]
+    fn an_empty_name_and_a_reserved_device_name_get_a_usable_stem() {
+        assert_eq!(safe_file_stem(""), "unnamed");
+        assert_eq!(safe_file_stem("CON"), "_CON");
+        assert_eq!(safe_file_stem("nul"), "_nul");
+        assert_eq!(safe_file_stem("lpt9"), "_lpt9");
+        assert_eq!(safe_file_stem("CONSOLE"), "CONSOLE");
+    }
+
+    #[test]
+    fn a_name_over_255_bytes_is_cut_and_two_long_names_stay_distinct() {
+        let a = format!("{}a", "x".repeat(10_000));
+        let b = format!("{}b", "x".repeat(10_000));
+        let (sa, sb) = (safe_file_stem(&a), safe_file_stem(&b));
+        assert_eq!(sa.len(), MAX_FILE_STEM_BYTES);
+        assert!(stays_inside(&sa));
+        assert_ne!(sa, sb);
+        // Written for real: the file (and its temporary) can be created.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(format!("{sa}-seg12.csv"));
+        write_atomic(&path, Existing::Replace, |w| w.write_all(b"ok")).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"ok");
+        // Multi-byte characters are cut as well (they become `_` first).
+        assert_eq!(safe_file_stem(&"ü".repeat(300)).len(), MAX_FILE_STEM_BYTES);
+    }
+
+    #[test]
+    fn a_text_input_over_a_mebibyte_or_not_utf8_or_a_folder_is_refused_with_the_reason() {
+        let dir = tempfile::tempdir().unwrap();
+        let big = dir.path().join("big.ron");
+        std::fs::write(&big, vec![b' '; MAX_TEXT_BYTES + 1]).unwrap();
+        let e = read_text(&big).unwrap_err().to_string();
+        assert!(e.contains("at most 1048576 bytes"), "{e}");
+        let bin = dir.path().join("bin.ron");
+        std::fs::write(&bin, [b'(', 0xff, b')']).unwrap();
+        let e = read_text(&bin).unwrap_err().to_string();
+        assert!(e.contains("not UTF-8") && e.contains("offset 1"), "{e}");
+        let e = read_text(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("is a folder"), "{e}");
+        let ok = dir.path().join("ok.ron");
+        std::fs::write(&ok, vec![b' '; MAX_TEXT_BYTES]).unwrap();
+        assert_eq!(read_text(&ok).unwrap().len(), MAX_TEXT_BYTES);
+    }
 
     #[test]
     fn replace_writes_and_leaves_no_temporary() {

@@ -302,7 +302,8 @@ pub(crate) struct SweepPlotArgs {
     /// block of a plan.
     #[arg(long = "only", value_name = "COLUMN=VALUE")]
     pub(crate) only: Vec<String>,
-    /// The PNG to write (default DIR/<value>-over-<x>[-<y>].png; replaced if there).
+    /// The PNG to write (default DIR/<value>-over-<x>[-<y>].png, every character but letters,
+    /// digits, `-` and `_` made `_`; replaced if there).
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,
 }

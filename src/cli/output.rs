@@ -56,18 +56,9 @@ pub(super) fn write_run_outputs(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf
     Ok(vec![csv_path, json_path])
 }
 
-/// A scene name as a file stem: ASCII letters, digits, `-` and `_` kept, anything else `_`.
+/// A scene name as a file stem (see [`crate::files::safe_file_stem`]).
 fn file_stem_for(scene_name: &str) -> String {
-    scene_name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
+    crate::files::safe_file_stem(scene_name)
 }
 
 /// The CSV file of segment `k` (0-based): `OUT` for the first, `OUT` with `-segN` before the

@@ -192,10 +192,11 @@ fn plot(args: &SweepPlotArgs) -> Result<(), Exit> {
         .map_err(|e| Exit::Usage(format!("{e:#}")))?;
     let out = args.out.clone().unwrap_or_else(|| {
         let name = match &args.y {
-            Some(y) => format!("{}-over-{}-{}.png", args.value, args.x, y),
-            None => format!("{}-over-{}.png", args.value, args.x),
+            Some(y) => format!("{}-over-{}-{}", args.value, args.x, y),
+            None => format!("{}-over-{}", args.value, args.x),
         };
-        args.dir.join(name.replace(['/', ' '], "_"))
+        args.dir
+            .join(format!("{}.png", crate::files::safe_file_stem(&name)))
     });
     let axes = crate::sweep::PlotAxes {
         x: &args.x,

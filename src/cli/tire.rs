@@ -33,9 +33,10 @@ fn load_tire(file: Option<&Path>) -> Result<(String, MfCoefficients), Exit> {
                 )));
             }
             let c = MfCoefficients::from_tir_file(path).map_err(|e| Exit::Usage(e.to_string()))?;
-            let name = path
-                .file_stem()
-                .map_or_else(|| "tire".to_string(), |s| s.to_string_lossy().into_owned());
+            let name = path.file_stem().map_or_else(
+                || "tire".to_string(),
+                |s| crate::files::safe_file_stem(&s.to_string_lossy()),
+            );
             Ok((name, c))
         }
     }

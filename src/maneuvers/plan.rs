@@ -191,15 +191,7 @@ fn scene_of(job: &Job) -> anyhow::Result<Scene> {
 }
 
 fn file_stem(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
+    crate::files::safe_file_stem(name)
 }
 
 fn run_job(job: Job, out_dir: &Path, keep_history: bool) -> Done {

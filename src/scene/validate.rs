@@ -30,6 +30,24 @@ pub const MAX_STEP_S: f64 = 0.01;
 /// run pass unnoticed.
 pub const MAX_TICKS: u64 = 42_000_000;
 
+/// The heaviest vehicle a scene may be (kg): 60 t, above the 44 t a five-axle road train may
+/// weigh in the EU (Directive 96/53/EC, Annex I, 2.2); the paper's car is 1200 kg.
+pub const MAX_MASS_KG: f64 = 60_000.0;
+/// The longest wheelbase (m): 10 m; a rigid vehicle may be 12 m long (96/53/EC, Annex I, 1.1).
+pub const MAX_WHEELBASE_M: f64 = 10.0;
+/// The widest track (m): 3 m; a vehicle may be 2.55 m wide (96/53/EC, Annex I, 1.2).
+pub const MAX_TRACK_M: f64 = 3.0;
+/// The largest wheel radius (m): 1 m; a 315/80R22.5 truck tire's is 0.54 m (ETRTO), a large
+/// tractor's rear about 0.9 m.
+pub const MAX_WHEEL_RADIUS_M: f64 = 1.0;
+/// The largest wheel or powertrain inertia (kg m^2): 100; a truck wheel with its tire is about
+/// 15 (m r^2 / 2 with 100 kg at 0.54 m), a passenger car's 0.3-1.
+pub const MAX_SHAFT_INERTIA_KGM2: f64 = 100.0;
+/// The largest body radius of gyration sqrt(I / m) (m): 10; a car's are 0.6-1.3 m (see
+/// `VehicleParams::roll_inertia_kgm2`), a 12 m bus's yaw about 3.5 m (a uniform 12 m x 2.5 m
+/// slab: sqrt((12^2 + 2.5^2) / 12)).
+pub const MAX_GYRATION_RADIUS_M: f64 = 10.0;
+
 /// A semantic problem with one field of a parsed scene (no position: see [`SceneError`](super::SceneError)).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FieldError {
@@ -104,6 +122,71 @@ pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
         field!(s.vehicle.max_drive_torque_nm),
     ] {
         positive(name, x)?;
+    }
+    // The upper limits: a road vehicle's size, not a car's (so a study may go well past the
+    // paper's car), and short of where the numbers stop meaning a vehicle.
+    for ((name, &x), max, unit, why) in [
+        (
+            field!(s.vehicle.mass_kg),
+            MAX_MASS_KG,
+            "kg",
+            "a loaded 44 t road train and more",
+        ),
+        (
+            field!(s.vehicle.wheelbase_m),
+            MAX_WHEELBASE_M,
+            "m",
+            "a rigid vehicle is at most 12 m long",
+        ),
+        (
+            field!(s.vehicle.track_m),
+            MAX_TRACK_M,
+            "m",
+            "a road vehicle is at most 2.55 m wide",
+        ),
+        (
+            field!(s.vehicle.wheel_radius_m),
+            MAX_WHEEL_RADIUS_M,
+            "m",
+            "a truck tire's is about 0.55 m",
+        ),
+        (
+            field!(s.vehicle.wheel_inertia_kgm2),
+            MAX_SHAFT_INERTIA_KGM2,
+            "kg m^2",
+            "a truck wheel's is about 15 kg m^2",
+        ),
+        (
+            field!(s.vehicle.powertrain_inertia_kgm2),
+            MAX_SHAFT_INERTIA_KGM2,
+            "kg m^2",
+            "a truck engine's is a few kg m^2",
+        ),
+    ] {
+        range(
+            name,
+            x,
+            x <= max,
+            format!("0 < value <= {max} {unit} ({why}: EU Directive 96/53/EC limits)"),
+        )?;
+    }
+    for (name, &x) in [
+        field!(s.vehicle.roll_inertia_kgm2),
+        field!(s.vehicle.pitch_inertia_kgm2),
+        field!(s.vehicle.yaw_inertia_kgm2),
+    ] {
+        let k = (x / s.vehicle.mass_kg).sqrt();
+        range(
+            name,
+            x,
+            k <= MAX_GYRATION_RADIUS_M,
+            format!(
+                "0 < value <= mass_kg x {MAX_GYRATION_RADIUS_M}^2 = {:.0} kg m^2: a radius of \
+                 gyration sqrt(I / m) of at most {MAX_GYRATION_RADIUS_M} m (here {k:.1} m; a \
+                 car's are 0.6-1.3 m, a 12 m bus's yaw about 3.5 m)",
+                s.vehicle.mass_kg * MAX_GYRATION_RADIUS_M * MAX_GYRATION_RADIUS_M
+            ),
+        )?;
     }
     for (name, &x) in [
         field!(s.vehicle.rolling_resistance),
