@@ -7,7 +7,7 @@
 //!
 //! | layer | modules | what it is |
 //! |---|---|---|
-//! | 1 | [`driveline`], [`tire`], [`plot`], [`files`] | plain models and utilities, no Bevy types |
+//! | 1 | [`driveline`], [`tire`], [`plot`], [`files`], [`mcap_export`] | plain models and utilities, no Bevy types |
 //! | 2 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
 //! | 3 | [`scene`] | scene files: the schema a run is made of, loading and validation |
 //! | 4 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |
@@ -31,6 +31,7 @@ pub mod driveline;
 pub mod files;
 pub mod gui;
 pub mod maneuvers;
+pub mod mcap_export;
 pub mod plot;
 pub mod replay;
 pub mod scene;

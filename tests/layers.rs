@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers of `src/lib.rs`, lowest first.
 const LAYERS: &[&[&str]] = &[
-    &["driveline", "tire", "plot", "files"],
+    &["driveline", "tire", "plot", "files", "mcap_export"],
     &["vehicle"],
     &["scene"],
     &["sim"],

@@ -102,6 +102,10 @@ pub(crate) struct RunArgs {
     /// Record the run (one scene) to this replay file; an existing file is never replaced.
     #[arg(long)]
     pub(crate) record: Option<PathBuf>,
+    /// Also write the run (one scene) as MCAP for Foxglove, Lichtblick or Rerun: frames, a 3-D
+    /// scene, every CSV quantity on plot topics; an existing file is never replaced.
+    #[arg(long, conflicts_with = "record")]
+    pub(crate) mcap: Option<PathBuf>,
 }
 
 // `tvdsim replay`: a subcommand, or a file to play in the window.
@@ -148,14 +152,19 @@ pub(crate) struct VerifyArgs {
     pub(crate) file: PathBuf,
 }
 
-// `tvdsim replay export FILE --csv OUT`.
+// `tvdsim replay export FILE --csv OUT --mcap OUT.mcap` (one of them at least).
 #[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("outputs").required(true).multiple(true).args(["csv", "mcap"])))]
 pub(crate) struct ExportArgs {
     // The replay file to re-simulate.
     pub(crate) file: PathBuf,
     // The CSV of the first segment; later segments get `-segN` before the extension.
     #[arg(long)]
-    pub(crate) csv: PathBuf,
+    pub(crate) csv: Option<PathBuf>,
+    // The MCAP file of the first segment (later ones `-segN`, as the CSV); an existing file is
+    // never replaced.
+    #[arg(long)]
+    pub(crate) mcap: Option<PathBuf>,
 }
 
 // `tvdsim check`: the scenes and where the JUnit report goes.

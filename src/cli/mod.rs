@@ -13,6 +13,7 @@ mod check;
 mod configs;
 mod drive;
 mod maneuvers;
+mod mcap;
 mod output;
 mod paper;
 mod record;

@@ -1,6 +1,7 @@
 //! `tvdsim run`: scenes headless, each writing `<scene>.csv` and `<scene>.json` and printing its
 //! summary (one line of text, or one line of JSON with `--json`). With `--record` it is
-//! [`super::record`].
+//! [`super::record`]; with `--mcap FILE` (one scene) the run is also written as MCAP
+//! ([`super::mcap`]).
 
 use super::Exit;
 use super::args::RunArgs;
@@ -12,6 +13,16 @@ use super::scenes::{load_scenes, run_all};
 pub(super) fn run(args: &RunArgs) -> Result<(), Exit> {
     if let Some(file) = &args.record {
         return super::record::run(args, file);
+    }
+    if let Some(file) = &args.mcap {
+        if args.scenes.len() != 1 {
+            return Err(Exit::Usage(format!(
+                "--mcap {}: exports exactly one scene ({} given)",
+                file.display(),
+                args.scenes.len()
+            )));
+        }
+        super::mcap::refuse_existing("--mcap", file)?;
     }
     let scenes = load_scenes(&args.scenes)?;
     let results = run_all(scenes, args.quiet || args.json);
@@ -29,6 +40,9 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Exit> {
             if !args.quiet && !args.json {
                 eprintln!("wrote {}", f.display());
             }
+        }
+        if let Some(file) = &args.mcap {
+            super::mcap::write_run_mcap(&r, file, args.quiet || args.json)?;
         }
         if args.json {
             let v = serde_json::to_value(&r.summary).map_err(|e| Exit::Failure(e.to_string()))?;

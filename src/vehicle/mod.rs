@@ -26,6 +26,7 @@ pub use driver::{PathPoint, PurePursuit, TargetPath};
 pub use geometry::{CORNER_NAMES, Corner, GRAVITY_MPS2, corners};
 pub use params::{AxleParams, SuspensionParams, VehicleParams};
 pub use spawn::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, TestPad, spawn_car, spawn_pad};
+pub use steering::ackermann_angles_rad;
 pub use surface::{
     FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion, SurfaceSpec,
 };
