@@ -598,6 +598,14 @@ fn lu_factor(a: &mut [f64], dim: usize, swaps: &mut Vec<(usize, usize)>) {
         for r in i + 1..dim {
             a[r + i * dim] *= inv_diag;
         }
+        // A column whose pivot-row entry is zero would only get `-0 l` (a signed zero) added to
+        // each entry below: skipping it is the same bit for bit while the multipliers `l` are
+        // finite (a zero times an infinity would be NaN). The entries below the diagonal here are
+        // never -0 (they start as +0 or nonzero and only ever get sums), and `y + (+-0) = y` for
+        // every `y` but -0. KKT systems are mostly zeros, so this skips most of the updates.
+        let skip_zero_pivots = a[i + 1 + i * dim..(i + 1) * dim]
+            .iter()
+            .all(|l| l.is_finite());
         for c in i + 1..dim {
             // column i (the multipliers) is read while column c is updated: split, so the loop
             // runs on slices without index checks
@@ -608,6 +616,9 @@ fn lu_factor(a: &mut [f64], dim: usize, swaps: &mut Vec<(usize, usize)>) {
                 col_c.swap(i, piv);
             }
             let pivot = col_c[i];
+            if pivot == 0.0 && skip_zero_pivots {
+                continue;
+            }
             for (y, &l) in col_c[i + 1..].iter_mut().zip(&col_i[i + 1..]) {
                 *y += -pivot * l;
             }
