@@ -105,6 +105,8 @@ struct KktBuffers {
     lu: Vec<f64>,
     /// The row swaps of the partial pivoting, in the order they were made.
     swaps: Vec<(usize, usize)>,
+    /// The rows of one LU column's nonzero multipliers.
+    nonzero_rows: Vec<usize>,
     /// The solution, then `K x` for the residual check.
     x: Vec<f64>,
     kx: Vec<f64>,
@@ -124,6 +126,8 @@ impl KktBuffers {
         }
         self.swaps.clear();
         self.swaps.reserve(max_dim);
+        self.nonzero_rows.clear();
+        self.nonzero_rows.reserve(max_dim);
     }
 }
 
@@ -517,7 +521,7 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize) -> bool {
     let tolerance = KKT_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
     buf.lu.clear();
     buf.lu.extend_from_slice(&buf.k);
-    lu_factor(&mut buf.lu, dim, &mut buf.swaps);
+    lu_factor(&mut buf.lu, dim, &mut buf.swaps, &mut buf.nonzero_rows);
     buf.x.clear();
     buf.x.extend_from_slice(&buf.rhs);
     if lu_solve(&buf.lu, dim, &buf.swaps, &mut buf.x)
@@ -570,8 +574,14 @@ fn residual_amax(k: &[f64], dim: usize, x: &[f64], rhs: &[f64], kx: &mut Vec<f64
 
 /// In-place LU factorisation with partial (row) pivoting of the column-major `dim x dim` matrix
 /// `a`: nalgebra 0.34's `LU::new` (Doolittle, the pivot the first entry of largest magnitude at
-/// or below the diagonal; a column with none is skipped). `swaps` receives the row swaps.
-fn lu_factor(a: &mut [f64], dim: usize, swaps: &mut Vec<(usize, usize)>) {
+/// or below the diagonal; a column with none is skipped). `swaps` receives the row swaps;
+/// `nonzero_rows` is a buffer.
+fn lu_factor(
+    a: &mut [f64],
+    dim: usize,
+    swaps: &mut Vec<(usize, usize)>,
+    nonzero_rows: &mut Vec<usize>,
+) {
     swaps.clear();
     for i in 0..dim {
         let mut piv = i;
@@ -598,14 +608,15 @@ fn lu_factor(a: &mut [f64], dim: usize, swaps: &mut Vec<(usize, usize)>) {
         for r in i + 1..dim {
             a[r + i * dim] *= inv_diag;
         }
-        // A column whose pivot-row entry is zero would only get `-0 l` (a signed zero) added to
-        // each entry below: skipping it is the same bit for bit while the multipliers `l` are
-        // finite (a zero times an infinity would be NaN). The entries below the diagonal here are
-        // never -0 (they start as +0 or nonzero and only ever get sums), and `y + (+-0) = y` for
-        // every `y` but -0. KKT systems are mostly zeros, so this skips most of the updates.
-        let skip_zero_pivots = a[i + 1 + i * dim..(i + 1) * dim]
-            .iter()
-            .all(|l| l.is_finite());
+        // Skipped updates, the same bit for bit: `-pivot l` with a zero `l` (or a zero pivot) is a
+        // signed zero, and `y + (+-0) = y` for every `y` but -0, which the entries below the
+        // diagonal here never are (they start as +0 or nonzero and only ever get sums). The
+        // product is a signed zero only while the other factor is finite (zero times infinity is
+        // NaN), hence the two checks. KKT systems are mostly zeros: this skips most of the work.
+        let col_i = &a[i * dim..(i + 1) * dim];
+        let multipliers_finite = col_i[i + 1..].iter().all(|l| l.is_finite());
+        nonzero_rows.clear();
+        nonzero_rows.extend((i + 1..dim).filter(|&r| col_i[r] != 0.0));
         for c in i + 1..dim {
             // column i (the multipliers) is read while column c is updated: split, so the loop
             // runs on slices without index checks
@@ -616,11 +627,17 @@ fn lu_factor(a: &mut [f64], dim: usize, swaps: &mut Vec<(usize, usize)>) {
                 col_c.swap(i, piv);
             }
             let pivot = col_c[i];
-            if pivot == 0.0 && skip_zero_pivots {
+            if pivot == 0.0 && multipliers_finite {
                 continue;
             }
-            for (y, &l) in col_c[i + 1..].iter_mut().zip(&col_i[i + 1..]) {
-                *y += -pivot * l;
+            if pivot.is_finite() {
+                for &r in nonzero_rows.iter() {
+                    col_c[r] += -pivot * col_i[r];
+                }
+            } else {
+                for (y, &l) in col_c[i + 1..].iter_mut().zip(&col_i[i + 1..]) {
+                    *y += -pivot * l;
+                }
             }
         }
     }
@@ -722,7 +739,7 @@ mod tests {
             let theirs = km.clone().lu().solve(&rm);
             let mut lu = k.clone();
             let mut swaps = Vec::new();
-            lu_factor(&mut lu, dim, &mut swaps);
+            lu_factor(&mut lu, dim, &mut swaps, &mut Vec::new());
             let mut ours = rhs.clone();
             let solved = lu_solve(&lu, dim, &swaps, &mut ours);
             match theirs {
