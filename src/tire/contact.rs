@@ -17,8 +17,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::coefficients::MfCoefficients;
-use super::magic_formula::{combined_forces, combined_forces_scaled, combined_fx_scaled_n};
-use super::slip::{self, SlipKinematics, TireState};
+#[cfg(test)]
+use super::magic_formula::combined_forces_scaled;
+use super::magic_formula::{AtSlipAngle, combined_forces};
+use super::slip::{self, SlipKinematics, SpinFree, TireState};
 use super::tir::TirError;
 
 /// Kinematics and load of one wheel for one step.
@@ -122,17 +124,74 @@ impl TireModel {
     /// Forces after one backward-Euler step of the slip state with this `omega`; the state is
     /// not changed, so the driveline may call this as often as it likes within a step.
     pub fn predict(&self, state: &TireState, input: &ContactInput, dt_s: f64) -> ContactForces {
-        self.evaluate(state, input, dt_s, true).0
+        self.prepare(state, input, dt_s).predict(input.omega_radps)
     }
 
     /// Same as [`Self::predict`], and advances `state`. A wheel without load (`fz_n <= 0`) loses
     /// its carcass deflection; a non-finite input leaves the state as it was and gives zero
     /// forces.
     pub fn commit(&self, state: &mut TireState, input: &ContactInput, dt_s: f64) -> ContactForces {
-        // The state update does not need the implicit slope: skip its two extra evaluations.
-        let (forces, next) = self.evaluate(state, input, dt_s, false);
-        *state = next;
-        forces
+        self.prepare(state, input, dt_s)
+            .commit(input.omega_radps, state)
+    }
+
+    /// One wheel's contact for one step with everything worked out that does not depend on the
+    /// wheel spin (`input.omega_radps` is not read): the slip angle, the relaxation lengths, the
+    /// lateral Magic Formula. A tick predicts a wheel at its old spin for the driveline and then
+    /// commits it at the new one; both through one `PreparedContact` give [`Self::predict`] and
+    /// [`Self::commit`] bit for bit (those two are this), at about half the work of both.
+    pub fn prepare(&self, state: &TireState, input: &ContactInput, dt_s: f64) -> PreparedContact {
+        let finite = [
+            input.fz_n,
+            input.vx_mps,
+            input.vy_mps,
+            input.effective_radius_m,
+            input.camber_rad,
+            input.friction_scale,
+        ]
+        .iter()
+        .chain([state.deflection_x_m, state.deflection_y_m].iter())
+        .all(|x| x.is_finite());
+        let old = *state;
+        let kind = if !finite {
+            Prepared::Keep
+        } else if input.fz_n <= 0.0 {
+            Prepared::Reset
+        } else if input.friction_scale <= 0.0 {
+            // no friction at all is not a road; the force it would give is none
+            Prepared::Keep
+        } else {
+            // The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for
+            // a change of surface). On the property file's own surface (exactly 1) the set is
+            // used as it is, so dry runs are the same bit for bit and pay no copy.
+            let scaled;
+            let c = if input.friction_scale == 1.0 {
+                &self.coefficients
+            } else {
+                let mut k = self.coefficients.clone();
+                k.lmux *= input.friction_scale;
+                k.lmuy *= input.friction_scale;
+                scaled = k;
+                &scaled
+            };
+            let kinematics = SlipKinematics {
+                vx_mps: input.vx_mps,
+                vy_mps: input.vy_mps,
+                omega_radps: f64::NAN, // not read by `SpinFree`
+                effective_radius_m: input.effective_radius_m,
+                camber_rad: input.camber_rad,
+            };
+            let slip = SpinFree::new(c, state, input.fz_n, &kinematics, dt_s);
+            let mf = AtSlipAngle::new(
+                c,
+                input.fz_n,
+                slip.alpha_rad(),
+                input.camber_rad,
+                slip.shift_scale(),
+            );
+            Prepared::Ready(Ready { slip, mf })
+        };
+        PreparedContact { old, kind }
     }
 
     /// Combined-slip steady-state Magic Formula forces `(fx_n, fy_n)` at zero camber, in the
@@ -159,89 +218,99 @@ impl TireModel {
     pub fn low_speed_threshold_mps(&self) -> f64 {
         slip::low_speed_threshold_mps(&self.coefficients)
     }
+}
 
-    fn evaluate(
-        &self,
-        state: &TireState,
-        input: &ContactInput,
-        dt_s: f64,
-        with_derivative: bool,
-    ) -> (ContactForces, TireState) {
-        let finite = [
-            input.fz_n,
-            input.vx_mps,
-            input.vy_mps,
-            input.omega_radps,
-            input.effective_radius_m,
-            input.camber_rad,
-            input.friction_scale,
-        ]
-        .iter()
-        .chain([state.deflection_x_m, state.deflection_y_m].iter())
-        .all(|x| x.is_finite());
-        if !finite {
-            return (ContactForces::default(), *state);
-        }
-        if input.fz_n <= 0.0 {
-            return (ContactForces::default(), TireState::default());
-        }
-        if input.friction_scale <= 0.0 {
-            // no friction at all is not a road; the force it would give is none
-            return (ContactForces::default(), *state);
-        }
+/// The spin-free part of one wheel's step (see [`TireModel::prepare`]), a tick's state: it
+/// holds the state it was made from, so [`Self::commit`] writes what `TireModel::commit` would.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedContact {
+    old: TireState,
+    kind: Prepared,
+}
 
-        // The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for a
-        // change of surface). On the property file's own surface (exactly 1) the set is used as
-        // it is, so dry runs are the same bit for bit and pay no copy.
-        let scaled;
-        let c = if input.friction_scale == 1.0 {
-            &self.coefficients
-        } else {
-            let mut k = self.coefficients.clone();
-            k.lmux *= input.friction_scale;
-            k.lmuy *= input.friction_scale;
-            scaled = k;
-            &scaled
+#[derive(Debug, Clone, PartialEq)]
+enum Prepared {
+    /// An input is unusable: zero forces, the state kept.
+    Keep,
+    /// No load: zero forces, the deflection lost.
+    Reset,
+    /// A wheel on the road.
+    Ready(Ready),
+}
+
+/// The slip and Magic Formula parts of a prepared wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ready {
+    slip: SpinFree,
+    mf: AtSlipAngle,
+}
+
+impl PreparedContact {
+    /// [`TireModel::predict`] at wheel spin `omega_radps`: the forces and the implicit slope.
+    pub fn predict(&self, omega_radps: f64) -> ContactForces {
+        self.at_spin(omega_radps, true).0
+    }
+
+    /// `self.predict(omega_radps)`'s `(fx_n, dfx_domega)` alone, the same numbers bit for bit,
+    /// without the lateral force the driveline does not need.
+    pub fn predict_longitudinal(&self, omega_radps: f64) -> (f64, f64) {
+        let Some((ready, s)) = self.slips(omega_radps) else {
+            return (0.0, 0.0);
         };
-        let kinematics = SlipKinematics {
-            vx_mps: input.vx_mps,
-            vy_mps: input.vy_mps,
-            omega_radps: input.omega_radps,
-            effective_radius_m: input.effective_radius_m,
-            camber_rad: input.camber_rad,
-        };
-        let s = slip::step(c, state, input.fz_n, &kinematics, dt_s);
-        let m = combined_forces_scaled(
-            c,
-            input.fz_n,
-            s.kappa,
-            s.alpha_rad,
-            input.camber_rad,
-            s.shift_scale,
-        );
+        let fx_n = ready.mf.fx_n(s.kappa);
+        (fx_n, Self::slope(ready, &s, fx_n))
+    }
 
-        let dfx_domega = if with_derivative && s.dkappa_domega != 0.0 {
-            // dFx/dkappa of the combined-slip formula by a one-sided difference from the value
-            // already computed: the analytic form (through Gxa's kappa-dependent Bxa) is long, and
-            // the slope only sets the implicit coupling, where ~1e-6 relative is plenty. The step
-            // points towards zero slip so it never crosses the 1.5 slip cap.
-            let h = -1e-7 * (1.0 + s.kappa.abs()) * s.kappa.signum();
-            let h = if h == 0.0 { 1e-7 } else { h };
-            // Only Fx is needed there: the longitudinal half of the same formula, not all of it.
-            let fx_h = combined_fx_scaled_n(
-                c,
-                input.fz_n,
-                s.kappa + h,
-                s.alpha_rad,
-                input.camber_rad,
-                s.shift_scale,
-            );
-            let dfx_dkappa = (fx_h - m.fx_n) / h;
-            dfx_dkappa * s.dkappa_domega
+    /// [`TireModel::commit`] at wheel spin `omega_radps`: the forces, and `state` advanced.
+    pub fn commit(&self, omega_radps: f64, state: &mut TireState) -> ContactForces {
+        // The state update does not need the implicit slope: skip its extra evaluation.
+        let (forces, next) = self.at_spin(omega_radps, false);
+        *state = next;
+        forces
+    }
+
+    /// The wheel's slips at this spin, `None` (zero forces) when the contact transmits nothing.
+    fn slips(&self, omega_radps: f64) -> Option<(&Ready, slip::SlipStep)> {
+        match &self.kind {
+            Prepared::Ready(ready) if omega_radps.is_finite() => {
+                Some((ready, ready.slip.at_spin(omega_radps)))
+            }
+            _ => None,
+        }
+    }
+
+    /// dfx/domega at the slips `s`, where the force is `fx_n`.
+    fn slope(ready: &Ready, s: &slip::SlipStep, fx_n: f64) -> f64 {
+        if s.dkappa_domega == 0.0 {
+            return 0.0;
+        }
+        // dFx/dkappa of the combined-slip formula by a one-sided difference from the value
+        // already computed: the analytic form (through Gxa's kappa-dependent Bxa) is long, and
+        // the slope only sets the implicit coupling, where ~1e-6 relative is plenty. The step
+        // points towards zero slip so it never crosses the 1.5 slip cap.
+        let h = -1e-7 * (1.0 + s.kappa.abs()) * s.kappa.signum();
+        let h = if h == 0.0 { 1e-7 } else { h };
+        // Only Fx is needed there: the longitudinal half of the same formula, not all of it.
+        let fx_h = ready.mf.fx_n(s.kappa + h);
+        let dfx_dkappa = (fx_h - fx_n) / h;
+        dfx_dkappa * s.dkappa_domega
+    }
+
+    fn at_spin(&self, omega_radps: f64, with_derivative: bool) -> (ContactForces, TireState) {
+        let Some((ready, s)) = self.slips(omega_radps) else {
+            let state = match self.kind {
+                // a non-finite spin is an unusable input, whatever the load
+                Prepared::Reset if omega_radps.is_finite() => TireState::default(),
+                _ => self.old,
+            };
+            return (ContactForces::default(), state);
+        };
+        let m = ready.mf.forces(s.kappa);
+        let dfx_domega = if with_derivative {
+            Self::slope(ready, &s, m.fx_n)
         } else {
             0.0
         };
-
         let forces = ContactForces {
             fx_n: m.fx_n,
             fy_n: m.fy_n,

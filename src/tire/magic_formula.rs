@@ -130,25 +130,58 @@ fn longitudinal_curve(
     gamma_rad: f64,
     shift_scale: f64,
 ) -> Curve {
-    let sh = (c.phx1 + c.phx2 * dfz) * c.lhx * shift_scale; // (4.E17)
-    let kappa_x = kappa + sh; // (4.E10)
-    let cx = c.pcx1 * c.lcx; // (4.E11)
-    let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * c.lmux; // (4.E13)
-    let dx = mu_x * fz_n; // (4.E12)
-    // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
-    let ex =
-        ((c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz) * (1.0 - c.pex4 * sign(kappa_x)) * c.lex)
-            .min(1.0);
-    let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
-    let bx = kx / nonzero(cx * dx); // (4.E16)
-    let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * c.lmux * shift_scale; // (4.E18)
-    Curve {
-        b: bx,
-        c: cx,
-        d: dx,
-        e: ex,
-        sh,
-        sv,
+    LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale).curve(kappa)
+}
+
+/// The pure longitudinal curve (4.E9)-(4.E18) with everything worked out that does not depend on
+/// the slip: all of it but the sign of `kappa + SHx` in Ex (4.E14), through `PEX4`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LongitudinalShape {
+    b: f64,
+    c: f64,
+    d: f64,
+    /// Ex before its `(1 - PEX4 sgn(kappa_x))` factor, LEX and the cap at 1.
+    e_unsigned: f64,
+    pex4: f64,
+    lex: f64,
+    sh: f64,
+    sv: f64,
+}
+
+impl LongitudinalShape {
+    fn new(c: &MfCoefficients, fz_n: f64, dfz: f64, gamma_rad: f64, shift_scale: f64) -> Self {
+        let sh = (c.phx1 + c.phx2 * dfz) * c.lhx * shift_scale; // (4.E17)
+        let cx = c.pcx1 * c.lcx; // (4.E11)
+        let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * c.lmux; // (4.E13)
+        let dx = mu_x * fz_n; // (4.E12)
+        let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
+        let bx = kx / nonzero(cx * dx); // (4.E16)
+        let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * c.lmux * shift_scale; // (4.E18)
+        Self {
+            b: bx,
+            c: cx,
+            d: dx,
+            e_unsigned: c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz,
+            pex4: c.pex4,
+            lex: c.lex,
+            sh,
+            sv,
+        }
+    }
+
+    /// The curve at slip `kappa` (which sets only the sign factor of Ex).
+    fn curve(&self, kappa: f64) -> Curve {
+        let kappa_x = kappa + self.sh; // (4.E10)
+        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
+        let ex = (self.e_unsigned * (1.0 - self.pex4 * sign(kappa_x)) * self.lex).min(1.0);
+        Curve {
+            b: self.b,
+            c: self.c,
+            d: self.d,
+            e: ex,
+            sh: self.sh,
+            sv: self.sv,
+        }
     }
 }
 
@@ -210,81 +243,157 @@ fn normalised(kernel: f64, at_zero: f64) -> f64 {
     }
 }
 
-/// The guards of [`combined_forces_scaled`]: `None` (all forces zero) without a load or with a
-/// non-finite slip or camber; else the load change dfz and the shift scale clamped to 0..=1 (1
-/// when not finite).
-fn checked_inputs(
-    c: &MfCoefficients,
-    fz_n: f64,
-    kappa: f64,
-    alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> Option<(f64, f64)> {
-    if !has_load(fz_n) || !kappa.is_finite() || !alpha_rad.is_finite() || !gamma_rad.is_finite() {
-        return None;
-    }
-    let shift_scale = if shift_scale.is_finite() {
+/// The shift scale of [`combined_forces_scaled`] clamped to 0..=1 (1 when not finite).
+fn clamped_shift_scale(shift_scale: f64) -> f64 {
+    if shift_scale.is_finite() {
         shift_scale.clamp(0.0, 1.0)
     } else {
         1.0
-    };
-    Some((load_change(c, fz_n), shift_scale))
-}
-
-/// The longitudinal half of the combined-slip formula and what the lateral half reuses of it.
-struct LongitudinalCombined {
-    fx_n: f64,
-    curve: Curve,
-    fx0_n: f64,
-    gxa: f64,
-}
-
-/// Fx under combined slip, (4.E50)-(4.E57), on the pure-slip curve (4.E9): it needs nothing of
-/// the lateral side, so the vehicle's slope dFx/dkappa evaluates only this.
-fn longitudinal_combined(
-    c: &MfCoefficients,
-    fz_n: f64,
-    dfz: f64,
-    kappa: f64,
-    alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> LongitudinalCombined {
-    let fx_curve = longitudinal_curve(c, fz_n, dfz, kappa, gamma_rad, shift_scale);
-    let fx0 = fx_curve.eval(kappa); // (4.E9)
-    let shxa = c.rhx1; // (4.E57)
-    let alpha_s = alpha_rad + shxa; // (4.E53)
-    let bxa = c.rbx1 * (c.rbx2 * kappa).atan().cos() * c.lxal; // (4.E54)
-    let cxa = c.rcx1; // (4.E55)
-    let exa = (c.rex1 + c.rex2 * dfz).min(1.0); // (4.E56)
-    let gxa = normalised(
-        weighting_kernel(bxa, cxa, exa, alpha_s),
-        weighting_kernel(bxa, cxa, exa, shxa), // (4.E52)
-    ); // (4.E51)
-    LongitudinalCombined {
-        fx_n: gxa * fx0, // (4.E50)
-        curve: fx_curve,
-        fx0_n: fx0,
-        gxa,
     }
 }
 
-/// `combined_forces_scaled(..).fx_n` alone, the same numbers bit for bit (the same function
-/// computes both), at about half the cost: the lateral curve and its weighting are skipped.
-pub(crate) fn combined_fx_scaled_n(
-    c: &MfCoefficients,
+/// The combined-slip formula at a fixed load, slip angle, camber and shift scale, with
+/// everything worked out that does not depend on the slip ratio kappa: the longitudinal curve's
+/// shape, the lateral curve and Fy0, the lateral weighting's shape and normaliser (4.E60) and
+/// DVyk (4.E67). A tick asks for the forces at up to three slip ratios of one wheel at the same
+/// slip angle (the driveline's prediction, its slope, the commit), so this part is done once.
+/// [`Self::forces`] gives [`combined_forces_scaled`] bit for bit (that function is this one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AtSlipAngle {
+    /// Load, slip angle and camber are usable (else every force is 0).
+    usable: bool,
     fz_n: f64,
-    kappa: f64,
     alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> f64 {
-    match checked_inputs(c, fz_n, kappa, alpha_rad, gamma_rad, shift_scale) {
-        Some((dfz, shift_scale)) => {
-            longitudinal_combined(c, fz_n, dfz, kappa, alpha_rad, gamma_rad, shift_scale).fx_n
+    fx_shape: LongitudinalShape,
+    // Gxa, (4.E51)-(4.E57), but its kappa-dependent Bxa (4.E54)
+    rbx1: f64,
+    rbx2: f64,
+    lxal: f64,
+    shxa: f64,
+    alpha_s: f64,
+    cxa: f64,
+    exa: f64,
+    // Fy0 and Gyk, (4.E19)-(4.E28) and (4.E58)-(4.E67)
+    fy_curve: Curve,
+    ky_n_per_rad: f64,
+    fy0_n: f64,
+    mu_y: f64,
+    shyk: f64,
+    byk: f64,
+    cyk: f64,
+    eyk: f64,
+    gyk_at_zero: f64,
+    dvyk_n: f64,
+    rvy5: f64,
+    rvy6: f64,
+    lvyka: f64,
+}
+
+impl AtSlipAngle {
+    /// The kappa-independent part of [`combined_forces_scaled`] at these inputs.
+    pub(crate) fn new(
+        c: &MfCoefficients,
+        fz_n: f64,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) -> Self {
+        let usable = has_load(fz_n) && alpha_rad.is_finite() && gamma_rad.is_finite();
+        // Unusable inputs are never evaluated (`forces` returns zeros first); a load of 1 N keeps
+        // the arithmetic below quiet for them.
+        let fz_n = if usable { fz_n } else { 1.0 };
+        let shift_scale = clamped_shift_scale(shift_scale);
+        let dfz = load_change(c, fz_n);
+        let fx_shape = LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale);
+        let shxa = c.rhx1; // (4.E57)
+        let (fy_curve, ky) = lateral_curve(c, fz_n, dfz, alpha_rad, gamma_rad, shift_scale);
+        let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
+        let mu_y = fy_curve.d / fz_n;
+        let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
+        let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
+        let cyk = c.rcy1; // (4.E63)
+        let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
+        let dvyk = mu_y
+            * fz_n
+            * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
+            * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
+        Self {
+            usable,
+            fz_n,
+            alpha_rad,
+            fx_shape,
+            rbx1: c.rbx1,
+            rbx2: c.rbx2,
+            lxal: c.lxal,
+            shxa,
+            alpha_s: alpha_rad + shxa,             // (4.E53)
+            cxa: c.rcx1,                           // (4.E55)
+            exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
+            fy_curve,
+            ky_n_per_rad: ky,
+            fy0_n: fy0,
+            mu_y,
+            shyk,
+            byk,
+            cyk,
+            eyk,
+            gyk_at_zero: weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
+            dvyk_n: dvyk,
+            rvy5: c.rvy5,
+            rvy6: c.rvy6,
+            lvyka: c.lvyka,
         }
-        None => 0.0,
+    }
+
+    /// Fx under combined slip at `kappa`, (4.E50)-(4.E57), and what [`Self::forces`] reports of
+    /// it: the pure-slip curve, Fx0 and Gxa.
+    fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
+        let fx_curve = self.fx_shape.curve(kappa);
+        let fx0 = fx_curve.eval(kappa); // (4.E9)
+        let bxa = self.rbx1 * (self.rbx2 * kappa).atan().cos() * self.lxal; // (4.E54)
+        let gxa = normalised(
+            weighting_kernel(bxa, self.cxa, self.exa, self.alpha_s),
+            weighting_kernel(bxa, self.cxa, self.exa, self.shxa), // (4.E52)
+        ); // (4.E51)
+        (gxa * fx0, fx_curve, fx0, gxa) // (4.E50)
+    }
+
+    /// `self.forces(kappa).fx_n` alone, the same number bit for bit, without the lateral half.
+    pub(crate) fn fx_n(&self, kappa: f64) -> f64 {
+        if !self.usable || !kappa.is_finite() {
+            return 0.0;
+        }
+        self.longitudinal(kappa).0
+    }
+
+    /// All combined-slip forces at slip ratio `kappa`.
+    pub(crate) fn forces(&self, kappa: f64) -> MfForces {
+        if !self.usable || !kappa.is_finite() {
+            return MfForces::default();
+        }
+        let (fx, fx_curve, fx0, gxa) = self.longitudinal(kappa);
+        let fz_n = self.fz_n;
+        // Fy under combined slip, (4.E58)-(4.E67).
+        let kappa_s = kappa + self.shyk; // (4.E61)
+        let gyk = normalised(
+            weighting_kernel(self.byk, self.cyk, self.eyk, kappa_s),
+            self.gyk_at_zero,
+        ); // (4.E59)
+        let svyk = self.dvyk_n * (self.rvy5 * (self.rvy6 * kappa).atan()).sin() * self.lvyka; // (4.E66)
+        let fy = gyk * self.fy0_n + svyk; // (4.E58)
+        MfForces {
+            fx_n: fx,
+            fy_n: fy,
+            fx0_n: fx0,
+            fy0_n: self.fy0_n,
+            mu_x: fx_curve.d / fz_n,
+            mu_y: self.mu_y,
+            kx_n: fx_curve.b * fx_curve.c * fx_curve.d,
+            ky_n_per_rad: self.ky_n_per_rad,
+            gxa,
+            gyk,
+            svyk_n: svyk,
+        }
     }
 }
 
@@ -316,47 +425,7 @@ pub fn combined_forces_scaled(
     gamma_rad: f64,
     shift_scale: f64,
 ) -> MfForces {
-    let Some((dfz, shift_scale)) =
-        checked_inputs(c, fz_n, kappa, alpha_rad, gamma_rad, shift_scale)
-    else {
-        return MfForces::default();
-    };
-    let fx = longitudinal_combined(c, fz_n, dfz, kappa, alpha_rad, gamma_rad, shift_scale);
-    let (fx, fx_curve, fx0, gxa) = (fx.fx_n, fx.curve, fx.fx0_n, fx.gxa);
-    let (fy_curve, ky) = lateral_curve(c, fz_n, dfz, alpha_rad, gamma_rad, shift_scale);
-    let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
-
-    // Fy under combined slip, (4.E58)-(4.E67).
-    let mu_y = fy_curve.d / fz_n;
-    let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
-    let kappa_s = kappa + shyk; // (4.E61)
-    let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
-    let cyk = c.rcy1; // (4.E63)
-    let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
-    let gyk = normalised(
-        weighting_kernel(byk, cyk, eyk, kappa_s),
-        weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
-    ); // (4.E59)
-    let dvyk = mu_y
-        * fz_n
-        * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
-        * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
-    let svyk = dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka; // (4.E66)
-    let fy = gyk * fy0 + svyk; // (4.E58)
-
-    MfForces {
-        fx_n: fx,
-        fy_n: fy,
-        fx0_n: fx0,
-        fy0_n: fy0,
-        mu_x: fx_curve.d / fz_n,
-        mu_y,
-        kx_n: fx_curve.b * fx_curve.c * fx_curve.d,
-        ky_n_per_rad: ky,
-        gxa,
-        gyk,
-        svyk_n: svyk,
-    }
+    AtSlipAngle::new(c, fz_n, alpha_rad, gamma_rad, shift_scale).forces(kappa)
 }
 
 /// Slips at which the *linearised* pure-slip forces reach the friction limit,

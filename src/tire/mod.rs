@@ -28,7 +28,7 @@ mod slip;
 mod tir;
 
 pub use coefficients::{MfCoefficients, TyreSide};
-pub use contact::{ContactForces, ContactInput, TireModel};
+pub use contact::{ContactForces, ContactInput, PreparedContact, TireModel};
 pub use curves::{
     DEFAULT_LOAD_FRACTIONS, ELLIPSE_SLIP_ANGLES_DEG, EllipseCurve, LoadCurves,
     SLIP_ANGLE_RANGE_DEG, SLIP_RATIO_RANGE, TireCurves, cornering_stiffness_n_per_rad,

@@ -256,7 +256,9 @@ fn axis_step(
 }
 
 /// Advances the deflections by `dt_s` (clamped to >= 0; 0 gives the forces of the current
-/// state) and returns the practical slips for the Magic Formula.
+/// state) and returns the practical slips for the Magic Formula. The tick uses its two halves,
+/// [`SpinFree`], directly; this whole is what the slip tests step.
+#[cfg(test)]
 pub(crate) fn step(
     c: &MfCoefficients,
     state: &TireState,
@@ -264,64 +266,122 @@ pub(crate) fn step(
     k: &SlipKinematics,
     dt_s: f64,
 ) -> SlipStep {
-    let dt = if dt_s.is_finite() { dt_s.max(0.0) } else { 0.0 };
-    let (sigma_kappa, sigma_alpha) = relaxation_lengths_cambered_m(c, fz_n, k.camber_rad);
-    let speed = k.vx_mps.abs();
-    let w = low_speed_weight(k.vx_mps, low_speed_threshold_mps(c));
-    let shift_scale = 1.0 - w;
-    // The cap in slip units, hold / w: the friction-limited slip at standstill, infinite from
-    // VXLOW up (w = 0), where the model is MF 5.2 alone.
-    // Needed only below VXLOW (w > 0); from VXLOW up the cap is infinite whatever the hold, so
-    // the two pure-slip curves it takes are not evaluated there.
-    let (hold_x, hold_y) = if w > 0.0 {
-        friction_limited_slips(c, fz_n)
-    } else {
-        (None, None)
-    };
-    let cap = |hold: Option<f64>| match hold {
-        Some(h) if w > 0.0 => h / w,
-        _ => f64::INFINITY,
-    };
-    let (limit_x, limit_y) = (cap(hold_x), cap(hold_y));
+    SpinFree::new(c, state, fz_n, k, dt_s).at_spin(k.omega_radps)
+}
 
-    let vsx = k.vx_mps - k.omega_radps * k.effective_radius_m;
-    let vsy = k.vy_mps;
+/// The part of one slip [`step`] that does not depend on the wheel spin: the relaxation
+/// lengths, the low-speed weight, the caps and the whole lateral axis (the slip angle). The
+/// driveline asks for the slips of one wheel at two spins a tick (its prediction, then the
+/// commit with the new spin); this is worked out once for both. [`Self::at_spin`] gives
+/// [`step`] bit for bit (that function is this one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SpinFree {
+    dt_s: f64,
+    speed_mps: f64,
+    vx_mps: f64,
+    effective_radius_m: f64,
+    sigma_kappa_m: f64,
+    w: f64,
+    shift_scale: f64,
+    limit_x: f64,
+    deflection_x_m: f64,
+    next_y_m: f64,
+    alpha_rad: f64,
+}
 
-    // A state outside the limit (the load, hence sigma, just fell) is pulled back to it at once.
-    let x = axis_step(
-        state.deflection_x_m,
-        vsx,
-        speed,
-        sigma_kappa,
-        dt,
-        limit_x * sigma_kappa,
-    );
-    let y = axis_step(
-        state.deflection_y_m,
-        vsy,
-        speed,
-        sigma_alpha,
-        dt,
-        limit_y * sigma_alpha,
-    );
+impl SpinFree {
+    /// Everything of [`step`] but the longitudinal axis; `k.omega_radps` is not read.
+    pub(crate) fn new(
+        c: &MfCoefficients,
+        state: &TireState,
+        fz_n: f64,
+        k: &SlipKinematics,
+        dt_s: f64,
+    ) -> Self {
+        let dt = if dt_s.is_finite() { dt_s.max(0.0) } else { 0.0 };
+        let (sigma_kappa, sigma_alpha) = relaxation_lengths_cambered_m(c, fz_n, k.camber_rad);
+        let speed = k.vx_mps.abs();
+        let w = low_speed_weight(k.vx_mps, low_speed_threshold_mps(c));
+        let shift_scale = 1.0 - w;
+        // The cap in slip units, hold / w: the friction-limited slip at standstill, infinite
+        // from VXLOW up (w = 0), where the model is MF 5.2 alone.
+        // Needed only below VXLOW (w > 0); from VXLOW up the cap is infinite whatever the hold,
+        // so the two pure-slip curves it takes are not evaluated there.
+        let (hold_x, hold_y) = if w > 0.0 {
+            friction_limited_slips(c, fz_n)
+        } else {
+            (None, None)
+        };
+        let cap = |hold: Option<f64>| match hold {
+            Some(h) if w > 0.0 => h / w,
+            _ => f64::INFINITY,
+        };
+        let (limit_x, limit_y) = (cap(hold_x), cap(hold_y));
+        let vsy = k.vy_mps;
+        // A state outside the limit (the load, hence sigma, just fell) is pulled back to it at
+        // once.
+        let y = axis_step(
+            state.deflection_y_m,
+            vsy,
+            speed,
+            sigma_alpha,
+            dt,
+            limit_y * sigma_alpha,
+        );
+        // w = 0 from VXLOW up: v_eff = v exactly, no damping term.
+        let v_eff = y.next_m + w * DAMPING_TIME_Y_S * y.rate_mps;
+        Self {
+            dt_s: dt,
+            speed_mps: speed,
+            vx_mps: k.vx_mps,
+            effective_radius_m: k.effective_radius_m,
+            sigma_kappa_m: sigma_kappa,
+            w,
+            shift_scale,
+            limit_x,
+            deflection_x_m: state.deflection_x_m,
+            next_y_m: y.next_m,
+            alpha_rad: (-v_eff / sigma_alpha).atan(),
+        }
+    }
 
-    // w = 0 from VXLOW up: u_eff = u exactly, no damping term.
-    let u_eff = x.next_m + w * DAMPING_TIME_X_S * x.rate_mps;
-    let v_eff = y.next_m + w * DAMPING_TIME_Y_S * y.rate_mps;
+    /// The practical slip angle (ISO sign), rad: the same at every spin.
+    pub(crate) fn alpha_rad(&self) -> f64 {
+        self.alpha_rad
+    }
 
-    // Vsx = vx - omega Re, so d/d omega = -Re d/d Vsx.
-    let du_eff_dvsx = x.dnext_dslip + w * DAMPING_TIME_X_S * x.drate_dslip;
-    let dkappa_domega = -du_eff_dvsx * k.effective_radius_m / sigma_kappa;
+    /// The shift scale `1 - w`: the same at every spin.
+    pub(crate) fn shift_scale(&self) -> f64 {
+        self.shift_scale
+    }
 
-    SlipStep {
-        next: TireState {
-            deflection_x_m: x.next_m,
-            deflection_y_m: y.next_m,
-        },
-        kappa: u_eff / sigma_kappa,
-        alpha_rad: (-v_eff / sigma_alpha).atan(),
-        dkappa_domega,
-        shift_scale,
+    /// The step at wheel spin `omega_radps`.
+    pub(crate) fn at_spin(&self, omega_radps: f64) -> SlipStep {
+        let (w, sigma_kappa) = (self.w, self.sigma_kappa_m);
+        let vsx = self.vx_mps - omega_radps * self.effective_radius_m;
+        let x = axis_step(
+            self.deflection_x_m,
+            vsx,
+            self.speed_mps,
+            sigma_kappa,
+            self.dt_s,
+            self.limit_x * sigma_kappa,
+        );
+        // w = 0 from VXLOW up: u_eff = u exactly, no damping term.
+        let u_eff = x.next_m + w * DAMPING_TIME_X_S * x.rate_mps;
+        // Vsx = vx - omega Re, so d/d omega = -Re d/d Vsx.
+        let du_eff_dvsx = x.dnext_dslip + w * DAMPING_TIME_X_S * x.drate_dslip;
+        let dkappa_domega = -du_eff_dvsx * self.effective_radius_m / sigma_kappa;
+        SlipStep {
+            next: TireState {
+                deflection_x_m: x.next_m,
+                deflection_y_m: self.next_y_m,
+            },
+            kappa: u_eff / sigma_kappa,
+            alpha_rad: self.alpha_rad,
+            dkappa_domega,
+            shift_scale: self.shift_scale,
+        }
     }
 }
 

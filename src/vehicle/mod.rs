@@ -29,7 +29,9 @@ pub use spawn::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, TestPad, spawn_car, spaw
 pub use surface::{
     FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion, SurfaceSpec,
 };
-pub use systems::{apply_body_forces, suspension_rays, tires_and_driveline};
+pub use systems::{
+    apply_body_forces, suspension_rays, tires_and_driveline, tires_and_driveline_step,
+};
 pub use yaw_control::{
     Allocation, Authority, ControlInput, ControlMode, ControlSpec, ControlSpecError, ControlState,
     ControlStatus, PEAK_SLIP_RATIO, SingleTrack, YawController, YawRatePi, allocate,

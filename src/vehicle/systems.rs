@@ -15,7 +15,7 @@ use super::surface::PadSurface;
 use super::suspension::{CornerInput, compression_m, jacking_force_n, ray_length_m, solve_corner};
 use super::yaw_control::ControlInput;
 use crate::driveline::LinearLoad;
-use crate::tire::{ContactForces, ContactInput};
+use crate::tire::{ContactForces, ContactInput, PreparedContact};
 
 /// Speed below which rolling resistance fades out smoothly (m/s), so a parked wheel sees no
 /// discontinuous torque.
@@ -184,93 +184,119 @@ pub fn tires_and_driveline(
         return;
     }
     for (mut car, tf, vel) in &mut cars {
-        let car = &mut *car;
-        let p = &car.params;
-        let rot = tf.rotation.as_dquat();
-        let com = tf.translation.as_dvec3();
-        let forward_speed = dvec(vel.linear).dot(rot * DVec3::X);
-        car.drive_torque_nm = match command.throttle {
-            Some(f) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
-            None => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
-        };
-        let (steer_l, steer_r) =
-            ackermann_angles_rad(command.steer_deg.to_radians(), p.wheelbase_m, p.track_m);
-        let steer = [steer_l, steer_r, 0.0, 0.0];
+        tires_and_driveline_step(
+            &mut car,
+            tf,
+            vel,
+            &command,
+            surface.as_deref(),
+            dt,
+            &mut loads,
+        );
+    }
+}
 
-        let n_shafts = car.driveline.network.shaft_count();
-        loads.clear();
-        loads.resize(n_shafts, LinearLoad::default());
-        loads[car.driveline.drive.0] = LinearLoad::constant(car.drive_torque_nm);
-        let mut inputs = [None; 4];
-        for k in 0..4 {
-            let omega = car.wheel_speed_radps(k);
-            let wheel = &mut car.wheels[k];
-            wheel.steer_rad = steer[k];
-            let Some(c) = wheel.contact else { continue };
-            // The road under the contact patch (ISO world x, y); no surface resource is dry.
-            if let Some(surface) = &surface {
-                let [x, y, _] = super::car::bevy_to_iso(c.point);
-                wheel.surface_mu_scale = surface.0.friction_scale_at(x, y);
+/// One car's [`tires_and_driveline`] for one tick of `dt_s` (> 0), outside Bevy's schedule: the
+/// per-car arithmetic of the tick (the speed controller, the four tires, the yaw controller and
+/// the driveline solve), for benchmarks and batch runners. `tf` and `vel` are the chassis' pose
+/// and velocity, `loads` a buffer kept between ticks (its contents are overwritten).
+pub fn tires_and_driveline_step(
+    car: &mut Car,
+    tf: &Transform,
+    vel: &Velocity,
+    command: &DriveCommand,
+    surface: Option<&PadSurface>,
+    dt_s: f64,
+    loads: &mut Vec<LinearLoad>,
+) {
+    let dt = dt_s;
+    let p = &car.params;
+    let rot = tf.rotation.as_dquat();
+    let com = tf.translation.as_dvec3();
+    let forward_speed = dvec(vel.linear).dot(rot * DVec3::X);
+    car.drive_torque_nm = match command.throttle {
+        Some(f) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
+        None => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
+    };
+    let (steer_l, steer_r) =
+        ackermann_angles_rad(command.steer_deg.to_radians(), p.wheelbase_m, p.track_m);
+    let steer = [steer_l, steer_r, 0.0, 0.0];
+
+    let n_shafts = car.driveline.network.shaft_count();
+    loads.clear();
+    loads.resize(n_shafts, LinearLoad::default());
+    loads[car.driveline.drive.0] = LinearLoad::constant(car.drive_torque_nm);
+    // Each wheel's contact is prepared once (all that does not depend on its spin) and then
+    // predicted at the old spin and committed at the new one.
+    let mut prepared: [Option<(ContactInput, PreparedContact)>; 4] = Default::default();
+    for k in 0..4 {
+        let omega = car.wheel_speed_radps(k);
+        let wheel = &mut car.wheels[k];
+        wheel.steer_rad = steer[k];
+        let Some(c) = wheel.contact else { continue };
+        // The road under the contact patch (ISO world x, y); no surface resource is dry.
+        if let Some(surface) = &surface {
+            let [x, y, _] = super::car::bevy_to_iso(c.point);
+            wheel.surface_mu_scale = surface.0.friction_scale_at(x, y);
+        }
+        let (h, l) = wheel_axes(rot, steer[k], c.normal);
+        let v = point_velocity(vel, com, c.point);
+        // Right-hand tires are the mirror image of the left-hand ones (MF-Tyre's TYRESIDE):
+        // the .tir describes a left tire, so conicity and ply-steer cancel across the axle.
+        let input = ContactInput {
+            fz_n: wheel.normal_load_n,
+            vx_mps: v.dot(h),
+            vy_mps: v.dot(l) * corner_side(k),
+            omega_radps: omega,
+            effective_radius_m: wheel.effective_radius_m,
+            camber_rad: wheel.camber_rad,
+            friction_scale: wheel.surface_mu_scale,
+        };
+        let contact = car.tire.prepare(&wheel.tire_state, &input, dt);
+        // Only the longitudinal force and its slope enter the driveline (the mirror changes
+        // neither).
+        let (fx_n, dfx_domega) = contact.predict_longitudinal(omega);
+        // The tire's forces act a loaded radius below the wheel centre.
+        let r = wheel.loaded_radius_m;
+        let rr = p.rolling_resistance * wheel.normal_load_n * r;
+        let fade = (omega * r / ROLLING_RESISTANCE_FADE_MPS).tanh();
+        let rr_slope = -rr * (1.0 - fade * fade) * r / ROLLING_RESISTANCE_FADE_MPS;
+        loads[car.wheel_shafts[k].0] = LinearLoad {
+            torque_nm: -fx_n * r - rr * fade,
+            slope_nm_per_radps: -r * dfx_domega + rr_slope,
+        };
+        prepared[k] = Some((input, contact));
+    }
+    let actuator_n = if command.yaw_control {
+        let input = control_input(car, vel, forward_speed, command.steer_deg, dt);
+        car.yaw_control.step(&input).unwrap_or(command.actuator_n)
+    } else {
+        car.yaw_control.idle();
+        command.actuator_n
+    };
+    for (a, &force_n) in actuator_n
+        .iter()
+        .enumerate()
+        .take(car.driveline.actuators.len())
+    {
+        car.driveline.set_actuator_force(a, force_n);
+    }
+    car.driveline.step(loads, dt);
+
+    for (k, prepared) in prepared.iter().enumerate() {
+        let omega = car.wheel_speed_radps(k);
+        let wheel = &mut car.wheels[k];
+        wheel.spin_angle_rad = (wheel.spin_angle_rad + omega * dt) % std::f64::consts::TAU;
+        match prepared {
+            Some((input, contact)) => {
+                let f = contact.commit(omega, &mut wheel.tire_state);
+                wheel.forces = mirror(f, corner_side(k));
+                wheel.vx_mps = input.vx_mps;
+                wheel.vy_mps = input.vy_mps * corner_side(k);
             }
-            let (h, l) = wheel_axes(rot, steer[k], c.normal);
-            let v = point_velocity(vel, com, c.point);
-            // Right-hand tires are the mirror image of the left-hand ones (MF-Tyre's TYRESIDE):
-            // the .tir describes a left tire, so conicity and ply-steer cancel across the axle.
-            let input = ContactInput {
-                fz_n: wheel.normal_load_n,
-                vx_mps: v.dot(h),
-                vy_mps: v.dot(l) * corner_side(k),
-                omega_radps: omega,
-                effective_radius_m: wheel.effective_radius_m,
-                camber_rad: wheel.camber_rad,
-                friction_scale: wheel.surface_mu_scale,
-            };
-            let f = car.tire.predict(&wheel.tire_state, &input, dt);
-            let f = mirror(f, corner_side(k));
-            // The tire's forces act a loaded radius below the wheel centre.
-            let r = wheel.loaded_radius_m;
-            let rr = p.rolling_resistance * wheel.normal_load_n * r;
-            let fade = (omega * r / ROLLING_RESISTANCE_FADE_MPS).tanh();
-            let rr_slope = -rr * (1.0 - fade * fade) * r / ROLLING_RESISTANCE_FADE_MPS;
-            loads[car.wheel_shafts[k].0] = LinearLoad {
-                torque_nm: -f.fx_n * r - rr * fade,
-                slope_nm_per_radps: -r * f.dfx_domega + rr_slope,
-            };
-            inputs[k] = Some((input, h, l));
-        }
-        let actuator_n = if command.yaw_control {
-            let input = control_input(car, vel, forward_speed, command.steer_deg, dt);
-            car.yaw_control.step(&input).unwrap_or(command.actuator_n)
-        } else {
-            car.yaw_control.idle();
-            command.actuator_n
-        };
-        for (a, &force_n) in actuator_n
-            .iter()
-            .enumerate()
-            .take(car.driveline.actuators.len())
-        {
-            car.driveline.set_actuator_force(a, force_n);
-        }
-        car.driveline.step(&loads, dt);
-
-        for (k, input) in inputs.iter().enumerate() {
-            let omega = car.wheel_speed_radps(k);
-            // split borrow: the model is read while the wheel's state is written
-            let (tire, wheel) = (&car.tire, &mut car.wheels[k]);
-            wheel.spin_angle_rad = (wheel.spin_angle_rad + omega * dt) % std::f64::consts::TAU;
-            match *input {
-                Some((mut input, _, _)) => {
-                    input.omega_radps = omega;
-                    let f = tire.commit(&mut wheel.tire_state, &input, dt);
-                    wheel.forces = mirror(f, corner_side(k));
-                    wheel.vx_mps = input.vx_mps;
-                    wheel.vy_mps = input.vy_mps * corner_side(k);
-                }
-                None => {
-                    wheel.forces = Default::default();
-                    wheel.tire_state = Default::default();
-                }
+            None => {
+                wheel.forces = Default::default();
+                wheel.tire_state = Default::default();
             }
         }
     }
