@@ -228,6 +228,8 @@ pub struct PreparedContact {
     kind: Prepared,
 }
 
+// Boxing the large variant would allocate per wheel and tick; it lives on the stack for a tick.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 enum Prepared {
     /// An input is unusable: zero forces, the state kept.
