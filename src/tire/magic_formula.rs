@@ -80,6 +80,34 @@ impl Curve {
         let bx = self.b * x;
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
     }
+
+    /// `(self.eval(slip), dy/dslip)`, the value the same bit for bit. With `u = B x - E (B x -
+    /// atan(B x))`: `dy/dx = D cos(C atan u) C / (1 + u^2) B (1 - E + E / (1 + (B x)^2))`, E
+    /// held at its value on this side of `x = 0` (where it may jump through `PEX4`).
+    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
+        let x = slip + self.sh;
+        let bx = self.b * x;
+        let u = bx - self.e * (bx - bx.atan());
+        let angle = self.c * u.atan();
+        let (sin, cos) = angle.sin_cos();
+        let du_dx = self.b * (1.0 - self.e + self.e / (1.0 + bx * bx));
+        (
+            self.d * sin + self.sv,
+            self.d * cos * self.c / (1.0 + u * u) * du_dx,
+        )
+    }
+}
+
+/// `cos(atan x)` as `1 / sqrt(1 + x^2)`, the same function (one square root instead of an
+/// arctangent and a cosine; it differs from the two-call form in the last bits only).
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
+/// `sin(2 atan x)` as `2 x / (1 + x^2)`, the same function (no transcendental call; it differs
+/// from the two-call form in the last bits only).
+pub(crate) fn sin_2atan(x: f64) -> f64 {
+    2.0 * x / (1.0 + x * x)
 }
 
 /// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
@@ -130,25 +158,58 @@ fn longitudinal_curve(
     gamma_rad: f64,
     shift_scale: f64,
 ) -> Curve {
-    let sh = (c.phx1 + c.phx2 * dfz) * c.lhx * shift_scale; // (4.E17)
-    let kappa_x = kappa + sh; // (4.E10)
-    let cx = c.pcx1 * c.lcx; // (4.E11)
-    let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * c.lmux; // (4.E13)
-    let dx = mu_x * fz_n; // (4.E12)
-    // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
-    let ex =
-        ((c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz) * (1.0 - c.pex4 * sign(kappa_x)) * c.lex)
-            .min(1.0);
-    let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
-    let bx = kx / nonzero(cx * dx); // (4.E16)
-    let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * c.lmux * shift_scale; // (4.E18)
-    Curve {
-        b: bx,
-        c: cx,
-        d: dx,
-        e: ex,
-        sh,
-        sv,
+    LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale).curve(kappa)
+}
+
+/// The pure longitudinal curve (4.E9)-(4.E18) with everything worked out that does not depend on
+/// the slip: all of it but the sign of `kappa + SHx` in Ex (4.E14), through `PEX4`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LongitudinalShape {
+    b: f64,
+    c: f64,
+    d: f64,
+    /// Ex before its `(1 - PEX4 sgn(kappa_x))` factor, LEX and the cap at 1.
+    e_unsigned: f64,
+    pex4: f64,
+    lex: f64,
+    sh: f64,
+    sv: f64,
+}
+
+impl LongitudinalShape {
+    fn new(c: &MfCoefficients, fz_n: f64, dfz: f64, gamma_rad: f64, shift_scale: f64) -> Self {
+        let sh = (c.phx1 + c.phx2 * dfz) * c.lhx * shift_scale; // (4.E17)
+        let cx = c.pcx1 * c.lcx; // (4.E11)
+        let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * c.lmux; // (4.E13)
+        let dx = mu_x * fz_n; // (4.E12)
+        let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
+        let bx = kx / nonzero(cx * dx); // (4.E16)
+        let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * c.lmux * shift_scale; // (4.E18)
+        Self {
+            b: bx,
+            c: cx,
+            d: dx,
+            e_unsigned: c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz,
+            pex4: c.pex4,
+            lex: c.lex,
+            sh,
+            sv,
+        }
+    }
+
+    /// The curve at slip `kappa` (which sets only the sign factor of Ex).
+    fn curve(&self, kappa: f64) -> Curve {
+        let kappa_x = kappa + self.sh; // (4.E10)
+        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
+        let ex = (self.e_unsigned * (1.0 - self.pex4 * sign(kappa_x)) * self.lex).min(1.0);
+        Curve {
+            b: self.b,
+            c: self.c,
+            d: self.d,
+            e: ex,
+            sh: self.sh,
+            sv: self.sv,
+        }
     }
 }
 
@@ -173,7 +234,7 @@ fn lateral_curve(
             .min(1.0); // (4.E24)
     let ky = c.pky1
         * fz0
-        * (2.0 * (fz_n / nonzero(c.pky2 * fz0)).atan()).sin()
+        * sin_2atan(fz_n / nonzero(c.pky2 * fz0))
         * (1.0 - c.pky3 * gamma_rad.abs())
         * c.lky; // (4.E25)
     let by = ky / nonzero(cy * dy); // (4.E26)
@@ -200,6 +261,16 @@ fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
 }
 
+/// `(weighting_kernel(b, c, e, x), d/db of it)`, the value the same bit for bit: with `v = b x -
+/// e (b x - atan(b x))`, `d/db = -sin(c atan v) c / (1 + v^2) x (1 - e + e / (1 + (b x)^2))`.
+fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
+    let bx = b * x;
+    let v = bx - e * (bx - bx.atan());
+    let (sin, cos) = (c * v.atan()).sin_cos();
+    let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
+    (cos, -sin * c / (1.0 + v * v) * dv_db)
+}
+
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
 /// with nonsensical coefficients) leaves the kernel unnormalised rather than dividing by zero.
 fn normalised(kernel: f64, at_zero: f64) -> f64 {
@@ -210,81 +281,183 @@ fn normalised(kernel: f64, at_zero: f64) -> f64 {
     }
 }
 
-/// The guards of [`combined_forces_scaled`]: `None` (all forces zero) without a load or with a
-/// non-finite slip or camber; else the load change dfz and the shift scale clamped to 0..=1 (1
-/// when not finite).
-fn checked_inputs(
-    c: &MfCoefficients,
-    fz_n: f64,
-    kappa: f64,
-    alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> Option<(f64, f64)> {
-    if !has_load(fz_n) || !kappa.is_finite() || !alpha_rad.is_finite() || !gamma_rad.is_finite() {
-        return None;
-    }
-    let shift_scale = if shift_scale.is_finite() {
+/// The shift scale of [`combined_forces_scaled`] clamped to 0..=1 (1 when not finite).
+fn clamped_shift_scale(shift_scale: f64) -> f64 {
+    if shift_scale.is_finite() {
         shift_scale.clamp(0.0, 1.0)
     } else {
         1.0
-    };
-    Some((load_change(c, fz_n), shift_scale))
-}
-
-/// The longitudinal half of the combined-slip formula and what the lateral half reuses of it.
-struct LongitudinalCombined {
-    fx_n: f64,
-    curve: Curve,
-    fx0_n: f64,
-    gxa: f64,
-}
-
-/// Fx under combined slip, (4.E50)-(4.E57), on the pure-slip curve (4.E9): it needs nothing of
-/// the lateral side, so the vehicle's slope dFx/dkappa evaluates only this.
-fn longitudinal_combined(
-    c: &MfCoefficients,
-    fz_n: f64,
-    dfz: f64,
-    kappa: f64,
-    alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> LongitudinalCombined {
-    let fx_curve = longitudinal_curve(c, fz_n, dfz, kappa, gamma_rad, shift_scale);
-    let fx0 = fx_curve.eval(kappa); // (4.E9)
-    let shxa = c.rhx1; // (4.E57)
-    let alpha_s = alpha_rad + shxa; // (4.E53)
-    let bxa = c.rbx1 * (c.rbx2 * kappa).atan().cos() * c.lxal; // (4.E54)
-    let cxa = c.rcx1; // (4.E55)
-    let exa = (c.rex1 + c.rex2 * dfz).min(1.0); // (4.E56)
-    let gxa = normalised(
-        weighting_kernel(bxa, cxa, exa, alpha_s),
-        weighting_kernel(bxa, cxa, exa, shxa), // (4.E52)
-    ); // (4.E51)
-    LongitudinalCombined {
-        fx_n: gxa * fx0, // (4.E50)
-        curve: fx_curve,
-        fx0_n: fx0,
-        gxa,
     }
 }
 
-/// `combined_forces_scaled(..).fx_n` alone, the same numbers bit for bit (the same function
-/// computes both), at about half the cost: the lateral curve and its weighting are skipped.
-pub(crate) fn combined_fx_scaled_n(
-    c: &MfCoefficients,
+/// The combined-slip formula at a fixed load, slip angle, camber and shift scale, with
+/// everything worked out that does not depend on the slip ratio kappa: the longitudinal curve's
+/// shape, the lateral curve and Fy0, the lateral weighting's shape and normaliser (4.E60) and
+/// DVyk (4.E67). A tick asks for the forces at up to three slip ratios of one wheel at the same
+/// slip angle (the driveline's prediction, its slope, the commit), so this part is done once.
+/// [`Self::forces`] gives [`combined_forces_scaled`] bit for bit (that function is this one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AtSlipAngle {
+    /// Load, slip angle and camber are usable (else every force is 0).
+    usable: bool,
     fz_n: f64,
-    kappa: f64,
     alpha_rad: f64,
-    gamma_rad: f64,
-    shift_scale: f64,
-) -> f64 {
-    match checked_inputs(c, fz_n, kappa, alpha_rad, gamma_rad, shift_scale) {
-        Some((dfz, shift_scale)) => {
-            longitudinal_combined(c, fz_n, dfz, kappa, alpha_rad, gamma_rad, shift_scale).fx_n
+    fx_shape: LongitudinalShape,
+    // Gxa, (4.E51)-(4.E57), but its kappa-dependent Bxa (4.E54)
+    rbx1: f64,
+    rbx2: f64,
+    lxal: f64,
+    shxa: f64,
+    alpha_s: f64,
+    cxa: f64,
+    exa: f64,
+    // Fy0 and Gyk, (4.E19)-(4.E28) and (4.E58)-(4.E67)
+    fy_curve: Curve,
+    ky_n_per_rad: f64,
+    fy0_n: f64,
+    mu_y: f64,
+    shyk: f64,
+    byk: f64,
+    cyk: f64,
+    eyk: f64,
+    gyk_at_zero: f64,
+    dvyk_n: f64,
+    rvy5: f64,
+    rvy6: f64,
+    lvyka: f64,
+}
+
+impl AtSlipAngle {
+    /// The kappa-independent part of [`combined_forces_scaled`] at these inputs.
+    pub(crate) fn new(
+        c: &MfCoefficients,
+        fz_n: f64,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) -> Self {
+        let usable = has_load(fz_n) && alpha_rad.is_finite() && gamma_rad.is_finite();
+        // Unusable inputs are never evaluated (`forces` returns zeros first); a load of 1 N keeps
+        // the arithmetic below quiet for them.
+        let fz_n = if usable { fz_n } else { 1.0 };
+        let shift_scale = clamped_shift_scale(shift_scale);
+        let dfz = load_change(c, fz_n);
+        let fx_shape = LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale);
+        let shxa = c.rhx1; // (4.E57)
+        let (fy_curve, ky) = lateral_curve(c, fz_n, dfz, alpha_rad, gamma_rad, shift_scale);
+        let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
+        let mu_y = fy_curve.d / fz_n;
+        let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
+        let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
+        let cyk = c.rcy1; // (4.E63)
+        let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
+        let dvyk = mu_y
+            * fz_n
+            * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
+            * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
+        Self {
+            usable,
+            fz_n,
+            alpha_rad,
+            fx_shape,
+            rbx1: c.rbx1,
+            rbx2: c.rbx2,
+            lxal: c.lxal,
+            shxa,
+            alpha_s: alpha_rad + shxa,             // (4.E53)
+            cxa: c.rcx1,                           // (4.E55)
+            exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
+            fy_curve,
+            ky_n_per_rad: ky,
+            fy0_n: fy0,
+            mu_y,
+            shyk,
+            byk,
+            cyk,
+            eyk,
+            gyk_at_zero: weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
+            dvyk_n: dvyk,
+            rvy5: c.rvy5,
+            rvy6: c.rvy6,
+            lvyka: c.lvyka,
         }
-        None => 0.0,
+    }
+
+    /// Fx under combined slip at `kappa`, (4.E50)-(4.E57), and what [`Self::forces`] reports of
+    /// it: the pure-slip curve, Fx0 and Gxa.
+    fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
+        let fx_curve = self.fx_shape.curve(kappa);
+        let fx0 = fx_curve.eval(kappa); // (4.E9)
+        let bxa = self.rbx1 * cos_atan(self.rbx2 * kappa) * self.lxal; // (4.E54)
+        let gxa = normalised(
+            weighting_kernel(bxa, self.cxa, self.exa, self.alpha_s),
+            weighting_kernel(bxa, self.cxa, self.exa, self.shxa), // (4.E52)
+        ); // (4.E51)
+        (gxa * fx0, fx_curve, fx0, gxa) // (4.E50)
+    }
+
+    /// `(self.fx_n(kappa), dFx/dkappa)`, the force the same bit for bit, the slope in closed
+    /// form: the derivative of (4.E50) `Fx = Gxa Fx0` through Fx0 (4.E9) and through Gxa's
+    /// kappa-dependent Bxa (4.E54), `dBxa/dkappa = -RBX1 LXAL RBX2 z / (1 + z^2)^(3/2)` with
+    /// `z = RBX2 kappa`. Ex, Exa and the shifts do not depend on kappa (Ex only jumps with the
+    /// sign of `kappa + SHx`, and is taken on this side).
+    pub(crate) fn fx_and_slope(&self, kappa: f64) -> (f64, f64) {
+        if !self.usable || !kappa.is_finite() {
+            return (0.0, 0.0);
+        }
+        let fx_curve = self.fx_shape.curve(kappa);
+        let (fx0, dfx0) = fx_curve.eval_with_slope(kappa); // (4.E9)
+        let z = self.rbx2 * kappa;
+        let q = cos_atan(z);
+        let bxa = self.rbx1 * q * self.lxal; // (4.E54)
+        let dbxa = -self.rbx1 * self.lxal * self.rbx2 * z * q * q * q;
+        let (kn, dkn) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.alpha_s);
+        let (kd, dkd) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.shxa); // (4.E52)
+        let gxa = normalised(kn, kd); // (4.E51)
+        let dgxa_db = if kd.abs() > TINY {
+            (dkn - gxa * dkd) / kd
+        } else {
+            dkn
+        };
+        (gxa * fx0, dgxa_db * dbxa * fx0 + gxa * dfx0) // (4.E50)
+    }
+
+    /// `self.forces(kappa).fx_n` alone, the same number bit for bit, without the lateral half.
+    pub(crate) fn fx_n(&self, kappa: f64) -> f64 {
+        if !self.usable || !kappa.is_finite() {
+            return 0.0;
+        }
+        self.longitudinal(kappa).0
+    }
+
+    /// All combined-slip forces at slip ratio `kappa`.
+    pub(crate) fn forces(&self, kappa: f64) -> MfForces {
+        if !self.usable || !kappa.is_finite() {
+            return MfForces::default();
+        }
+        let (fx, fx_curve, fx0, gxa) = self.longitudinal(kappa);
+        let fz_n = self.fz_n;
+        // Fy under combined slip, (4.E58)-(4.E67).
+        let kappa_s = kappa + self.shyk; // (4.E61)
+        let gyk = normalised(
+            weighting_kernel(self.byk, self.cyk, self.eyk, kappa_s),
+            self.gyk_at_zero,
+        ); // (4.E59)
+        let svyk = self.dvyk_n * (self.rvy5 * (self.rvy6 * kappa).atan()).sin() * self.lvyka; // (4.E66)
+        let fy = gyk * self.fy0_n + svyk; // (4.E58)
+        MfForces {
+            fx_n: fx,
+            fy_n: fy,
+            fx0_n: fx0,
+            fy0_n: self.fy0_n,
+            mu_x: fx_curve.d / fz_n,
+            mu_y: self.mu_y,
+            kx_n: fx_curve.b * fx_curve.c * fx_curve.d,
+            ky_n_per_rad: self.ky_n_per_rad,
+            gxa,
+            gyk,
+            svyk_n: svyk,
+        }
     }
 }
 
@@ -316,47 +489,7 @@ pub fn combined_forces_scaled(
     gamma_rad: f64,
     shift_scale: f64,
 ) -> MfForces {
-    let Some((dfz, shift_scale)) =
-        checked_inputs(c, fz_n, kappa, alpha_rad, gamma_rad, shift_scale)
-    else {
-        return MfForces::default();
-    };
-    let fx = longitudinal_combined(c, fz_n, dfz, kappa, alpha_rad, gamma_rad, shift_scale);
-    let (fx, fx_curve, fx0, gxa) = (fx.fx_n, fx.curve, fx.fx0_n, fx.gxa);
-    let (fy_curve, ky) = lateral_curve(c, fz_n, dfz, alpha_rad, gamma_rad, shift_scale);
-    let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
-
-    // Fy under combined slip, (4.E58)-(4.E67).
-    let mu_y = fy_curve.d / fz_n;
-    let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
-    let kappa_s = kappa + shyk; // (4.E61)
-    let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
-    let cyk = c.rcy1; // (4.E63)
-    let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
-    let gyk = normalised(
-        weighting_kernel(byk, cyk, eyk, kappa_s),
-        weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
-    ); // (4.E59)
-    let dvyk = mu_y
-        * fz_n
-        * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
-        * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
-    let svyk = dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka; // (4.E66)
-    let fy = gyk * fy0 + svyk; // (4.E58)
-
-    MfForces {
-        fx_n: fx,
-        fy_n: fy,
-        fx0_n: fx0,
-        fy0_n: fy0,
-        mu_x: fx_curve.d / fz_n,
-        mu_y,
-        kx_n: fx_curve.b * fx_curve.c * fx_curve.d,
-        ky_n_per_rad: ky,
-        gxa,
-        gyk,
-        svyk_n: svyk,
-    }
+    AtSlipAngle::new(c, fz_n, alpha_rad, gamma_rad, shift_scale).forces(kappa)
 }
 
 /// Slips at which the *linearised* pure-slip forces reach the friction limit,
