@@ -14,5 +14,5 @@ pub use maneuver_run::{
     reference_yaw_rate_series_degps,
 };
 pub use metrics::{MAX_RADIUS_M, Radii, STRAIGHT_TURN_DEG, radii, steady_part, summarize};
-pub use run::{RunResult, resolve_control, run_scene, run_scene_with};
+pub use run::{RunResult, resolve_control, run_scene, run_scene_with, run_scenes};
 pub use summary::{ConeDown, DrivelineEnergy, ManeuverSummary, RunSummary, SolverHealth};

@@ -6,7 +6,7 @@ use super::maneuver_run::{maneuver_metrics, passive_circle_scene};
 use super::metrics::summarize;
 use super::summary::RunSummary;
 use crate::scene::Scene;
-use crate::sim::{Sample, build_car, run_to_end};
+use crate::sim::{Sample, SimStatus, Telemetry, build_car, run_batch, run_to_end};
 
 /// Everything a finished run produced.
 pub struct RunResult {
@@ -77,27 +77,80 @@ pub fn run_scene_with(
 ) -> anyhow::Result<(RunResult, App)> {
     let car = build_car(scene)?;
     let run = run_to_end(scene, car, progress, setup);
-    let mut summary = summarize(
+    let result = result_of(
         scene,
-        scene.driveline.kind().code(),
-        &run.telemetry,
+        run.telemetry,
         &run.status,
         run.wall_time_s,
         run.stepping_s,
+        run.actuator_names,
     );
-    summary.metrics = maneuver_metrics(scene, &run.telemetry.history);
+    Ok((result, run.app))
+}
+
+/// Runs many scenes to their ends as cars of one app each batch ([`run_batch`]: Bevy's and
+/// rapier's per-tick cost shared between them), each result the same as [`run_scene`]'s for that
+/// scene alone, in input order. A scene whose controller target must first be measured
+/// ([`resolve_control`]) has its passive circle run alone before the batch.
+pub fn run_scenes(scenes: &[Scene]) -> Vec<anyhow::Result<RunResult>> {
+    let mut out: Vec<Option<anyhow::Result<RunResult>>> = Vec::with_capacity(scenes.len());
+    let mut batch = Vec::new();
+    let mut slots = Vec::new();
+    for (i, scene) in scenes.iter().enumerate() {
+        match resolve_control(scene).and_then(|s| build_car(&s).map(|car| (s, car))) {
+            Ok(run) => {
+                batch.push(run);
+                slots.push(i);
+                out.push(None);
+            }
+            Err(e) => out.push(Some(Err(e))),
+        }
+    }
+    let resolved: Vec<Scene> = batch.iter().map(|(s, _)| s.clone()).collect();
+    for ((i, scene), run) in slots.into_iter().zip(resolved).zip(run_batch(batch)) {
+        out[i] = Some(Ok(result_of(
+            &scene,
+            run.telemetry,
+            &run.status,
+            run.wall_time_s,
+            run.stepping_s,
+            run.actuator_names,
+        )));
+    }
+    out.into_iter()
+        .map(|r| r.expect("every scene has a result"))
+        .collect()
+}
+
+/// The result of a finished run: its summary (with the maneuver's metrics) and history.
+fn result_of(
+    scene: &Scene,
+    telemetry: Telemetry,
+    status: &SimStatus,
+    wall_time_s: f64,
+    stepping_s: Option<(f64, f64)>,
+    actuator_names: [String; 2],
+) -> RunResult {
+    let mut summary = summarize(
+        scene,
+        scene.driveline.kind().code(),
+        &telemetry,
+        status,
+        wall_time_s,
+        stepping_s,
+    );
+    summary.metrics = maneuver_metrics(scene, &telemetry.history);
     // The lane change's verdict comes from the course the kind's driver ran (its cones).
     if let (Some(m), Some(c)) = (&mut summary.metrics, summary.cones_down) {
         m.insert("cones_down".into(), Some(c as f64));
         let entry = summary.maneuver.as_ref().and_then(|k| k.entry_speed_kmh);
         m.insert("entry_speed_kmh".into(), entry);
     }
-    let result = RunResult {
+    RunResult {
         scene: scene.clone(),
         summary,
-        history: run.telemetry.history,
-        shaft_names: run.telemetry.shaft_names,
-        actuator_names: run.actuator_names,
-    };
-    Ok((result, run.app))
+        history: telemetry.history,
+        shaft_names: telemetry.shaft_names,
+        actuator_names,
+    }
 }

@@ -10,12 +10,17 @@
 //! 5. `Sample`: one sample of the new state, outcome detection, the stop decision; then the hook
 //!    `Sampled`, where the sample may be read (recorder, playback comparison).
 //!
+//! [`run_batch`] runs many scenes as many cars in one app on the same sets, each car with its own
+//! command, surface and run (settings, clock, status, telemetry) on its entity in place of the
+//! single-car app's resources, and the same per-run functions.
+//!
 //! In `PreUpdate`, `Restart` starts runs and the hook `RunStarted` follows it (a recorder opens a
 //! segment on the [`RunStarted`] message). Features outside sim join the hooks from their own
 //! plugins; sim never names their systems. The fixed-step schedules run single-threaded with
 //! ambiguity detection as an error, as avian's physics schedule does: two systems whose order
 //! could change a result and that nothing orders make the app fail to start, in every test.
 
+mod batch;
 mod csv_out;
 mod maneuver;
 mod plugin;
@@ -26,6 +31,7 @@ mod source;
 mod stop;
 mod telemetry;
 
+pub use batch::{BatchRun, run_batch};
 pub use csv_out::write_csv;
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};

@@ -42,9 +42,19 @@ pub(super) fn timeline_command(
     mut telemetry: ResMut<Telemetry>,
     mut command: ResMut<DriveCommand>,
 ) {
+    *command = timeline_step(&settings, *clock, &mut telemetry);
+}
+
+/// The timeline's command of one run for the tick `clock` is at (the single-car app's resources
+/// or a batch car's own slot): the maneuver kind's command from the run's last sample, with the
+/// scene's control mode.
+pub(super) fn timeline_step(
+    settings: &SimSettings,
+    clock: SimClock,
+    telemetry: &mut Telemetry,
+) -> DriveCommand {
     let t = settings.time_at(clock.tick);
-    let telemetry = &mut *telemetry;
-    *command = kind_command(
+    let mut command = kind_command(
         &settings.scene,
         t,
         telemetry.latest.as_ref(),
@@ -52,4 +62,5 @@ pub(super) fn timeline_command(
     );
     // The scene's control mode switches the yaw controller on for the whole run.
     command.yaw_control = settings.scene.control.is_on();
+    command
 }

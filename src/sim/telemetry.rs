@@ -356,6 +356,46 @@ pub(super) fn take_sample(
     let Ok((car, tf, vel)) = cars.single() else {
         return;
     };
+    let run = RunState {
+        settings: &settings,
+        clock: &mut clock,
+        status: &mut status,
+        telemetry: &mut telemetry,
+        stop_at: *stop_at,
+    };
+    if sample_tick(run, &command, car, tf, vel) {
+        for mut c in &mut rapier_config {
+            c.physics_pipeline_active = false;
+        }
+    }
+}
+
+/// One run's state as the tick's sample works on it: the app's resources for the single-car app,
+/// a car's own slot in a batch ([`super::batch`]); the same arithmetic either way.
+pub(super) struct RunState<'a> {
+    pub settings: &'a SimSettings,
+    pub clock: &'a mut SimClock,
+    pub status: &'a mut SimStatus,
+    pub telemetry: &'a mut Telemetry,
+    pub stop_at: StopAtTick,
+}
+
+/// Advances the run's clock, takes this tick's sample of `car` into its telemetry and decides
+/// whether the run is over (then `status.finished` is set and this returns true).
+pub(super) fn sample_tick(
+    run: RunState<'_>,
+    command: &DriveCommand,
+    car: &Car,
+    tf: &Transform,
+    vel: &Velocity,
+) -> bool {
+    let RunState {
+        settings,
+        clock,
+        status,
+        telemetry,
+        stop_at,
+    } = run;
     clock.tick += 1;
     let t = settings.time_at(clock.tick);
     let dt = settings.dt_s();
@@ -363,7 +403,7 @@ pub(super) fn take_sample(
         .latest
         .as_ref()
         .map(|s| (s, telemetry.latest_velocity));
-    let (sample, v) = sample_car(t, dt, car, tf, vel, &command, prev);
+    let (sample, v) = sample_car(t, dt, car, tf, vel, command, prev);
     let finite = sample.is_finite() && !car.non_finite_force;
     if finite {
         if clock.tick.is_multiple_of(settings.sample_every_ticks) || clock.tick == 1 {
@@ -385,16 +425,7 @@ pub(super) fn take_sample(
         unsettled: step.unsettled,
         solve_failed: step.solve_failed,
     };
-    let stop = decide_stop(
-        &settings,
-        &mut status,
-        &telemetry,
-        &sample,
-        t,
-        finite,
-        flags,
-    )
-    .or_else(|| {
+    let stop = decide_stop(settings, status, telemetry, &sample, t, finite, flags).or_else(|| {
         stop_at
             .0
             .is_some_and(|end| clock.tick >= end)
@@ -404,11 +435,12 @@ pub(super) fn take_sample(
         telemetry.latest = Some(sample);
         telemetry.latest_velocity = v;
     }
-    if let Some(reason) = stop {
-        status.finished = true;
-        status.stop_reason = reason;
-        for mut c in &mut rapier_config {
-            c.physics_pipeline_active = false;
+    match stop {
+        Some(reason) => {
+            status.finished = true;
+            status.stop_reason = reason;
+            true
         }
+        None => false,
     }
 }

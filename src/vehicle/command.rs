@@ -23,3 +23,9 @@ pub struct DriveCommand {
     #[serde(default)]
     pub yaw_control: bool,
 }
+
+/// A car's own command, on its entity, for an app with many cars (a batch of scenes): the vehicle
+/// systems read it in place of the app's [`DriveCommand`] resource, which the single-car app (the
+/// window, a replay, `tvdsim run`) writes.
+#[derive(Component, Debug, Clone, Copy, Default, PartialEq)]
+pub struct CarCommand(pub DriveCommand);

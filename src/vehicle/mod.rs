@@ -21,13 +21,15 @@ mod systems;
 mod yaw_control;
 
 pub use car::{Car, Contact, Wheel, bevy_to_iso, iso_to_bevy};
-pub use command::DriveCommand;
+pub use command::{CarCommand, DriveCommand};
 pub use driver::{PathPoint, PurePursuit, TargetPath};
 pub use geometry::{CORNER_NAMES, Corner, GRAVITY_MPS2, corners};
 pub use params::{AxleParams, SuspensionParams, VehicleParams};
-pub use spawn::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, TestPad, spawn_car, spawn_pad};
+pub use spawn::{
+    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, CAR_GROUP, PAD_GROUP, TestPad, spawn_car, spawn_pad,
+};
 pub use surface::{
-    FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion, SurfaceSpec,
+    CarSurface, FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion, SurfaceSpec,
 };
 pub use systems::{apply_body_forces, suspension_rays, tires_and_driveline};
 pub use yaw_control::{

@@ -19,10 +19,17 @@ pub fn spawn_pad(commands: &mut Commands) -> Entity {
             RigidBody::Fixed,
             Collider::halfspace(Vec3::Y).expect("unit normal"),
             Friction::coefficient(0.6),
+            CollisionGroups::new(PAD_GROUP, Group::ALL),
             Transform::IDENTITY,
         ))
         .id()
 }
+
+/// The pad's rapier collision group: every car's body collides with it.
+pub const PAD_GROUP: Group = Group::GROUP_1;
+/// The cars' collision group: a car's body collides with the pad only (its filter), so cars on
+/// the same pad pass through each other.
+pub const CAR_GROUP: Group = Group::GROUP_2;
 
 /// Half extents of the body shell box (m, Bevy body axes: half length, half height, half width).
 pub const BODY_HALF_EXTENTS: Vec3 = Vec3::new(2.25, 0.55, 0.85);
@@ -67,6 +74,9 @@ pub fn spawn_car(commands: &mut Commands, car: Car) -> Entity {
                     BODY_HALF_EXTENTS.z,
                 ),
                 ColliderMassProperties::Density(0.0),
+                // Cars meet only the pad, never each other: many scenes can run as many cars on
+                // one pad (a batch), each as if alone.
+                CollisionGroups::new(CAR_GROUP, PAD_GROUP),
                 Friction::coefficient(0.6),
                 Restitution::coefficient(0.1),
                 Transform::from_translation(BODY_CENTRE_FROM_CG),

@@ -184,6 +184,11 @@ impl SurfaceSpec {
 #[derive(Resource, Debug, Clone, Default, PartialEq)]
 pub struct PadSurface(pub SurfaceSpec);
 
+/// A car's own surface, on its entity, for an app with many cars (a batch of scenes, each with
+/// its scene's surface): the vehicle systems read it in place of the app's [`PadSurface`].
+#[derive(Component, Debug, Clone, Default, PartialEq)]
+pub struct CarSurface(pub SurfaceSpec);
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,11 +7,11 @@ use bevy_rapier3d::prelude::*;
 
 use super::aero::drag_force_n;
 use super::car::{Car, Contact, iso_to_bevy};
-use super::command::DriveCommand;
+use super::command::{CarCommand, DriveCommand};
 use super::controller::drive_torque_nm;
 use super::geometry::GRAVITY_MPS2;
 use super::steering::ackermann_angles_rad;
-use super::surface::PadSurface;
+use super::surface::{CarSurface, PadSurface};
 use super::suspension::{CornerInput, compression_m, jacking_force_n, ray_length_m, solve_corner};
 use super::yaw_control::ControlInput;
 use crate::driveline::LinearLoad;
@@ -171,11 +171,22 @@ fn mirror(mut f: ContactForces, side: f64) -> ContactForces {
 /// Speed controller, tire slip and the driveline network in one implicit step: each wheel's tire
 /// torque enters the network linearised in its spin speed, then the tire state advances with the
 /// new speed.
+///
+/// A car's own [`CarCommand`] and [`CarSurface`] (a batch of scenes in one app) take the place of
+/// the app's [`DriveCommand`] and [`PadSurface`] resources (the single-car app); a car with
+/// neither command is not driven this tick.
+#[allow(clippy::type_complexity)]
 pub fn tires_and_driveline(
     time: Res<Time<Fixed>>,
-    command: Res<DriveCommand>,
-    surface: Option<Res<PadSurface>>,
-    mut cars: Query<(&mut Car, &Transform, &Velocity)>,
+    app_command: Option<Res<DriveCommand>>,
+    app_surface: Option<Res<PadSurface>>,
+    mut cars: Query<(
+        &mut Car,
+        &Transform,
+        &Velocity,
+        Option<&CarCommand>,
+        Option<&CarSurface>,
+    )>,
     // the per-shaft loads, kept between ticks so a tick allocates nothing
     mut loads: Local<Vec<LinearLoad>>,
 ) {
@@ -183,7 +194,16 @@ pub fn tires_and_driveline(
     if dt <= 0.0 {
         return;
     }
-    for (mut car, tf, vel) in &mut cars {
+    for (mut car, tf, vel, own_command, own_surface) in &mut cars {
+        let Some(command) = own_command
+            .map(|c| &c.0)
+            .or(app_command.as_deref())
+        else {
+            continue;
+        };
+        let surface = own_surface
+            .map(|s| &s.0)
+            .or(app_surface.as_deref().map(|s| &s.0));
         let car = &mut *car;
         let p = &car.params;
         let rot = tf.rotation.as_dquat();
@@ -208,9 +228,9 @@ pub fn tires_and_driveline(
             wheel.steer_rad = steer[k];
             let Some(c) = wheel.contact else { continue };
             // The road under the contact patch (ISO world x, y); no surface resource is dry.
-            if let Some(surface) = &surface {
+            if let Some(surface) = surface {
                 let [x, y, _] = super::car::bevy_to_iso(c.point);
-                wheel.surface_mu_scale = surface.0.friction_scale_at(x, y);
+                wheel.surface_mu_scale = surface.friction_scale_at(x, y);
             }
             let (h, l) = wheel_axes(rot, steer[k], c.normal);
             let v = point_velocity(vel, com, c.point);

@@ -1,0 +1,296 @@
+//! The batch runner: many scenes as many cars in one headless App on the shared pad, so that
+//! Bevy's schedule (executor, rapier's sync systems, query and resource look-ups) and rapier's
+//! own per-step work are paid once a tick for all of them instead of once per car.
+//!
+//! Each car keeps its run to itself: its own [`CarCommand`] and [`CarSurface`] on its entity
+//! (which the vehicle systems read in place of the single-car app's resources), and its own
+//! [`CarRun`] slot with the settings, clock, status and telemetry (maneuver trace, course and
+//! cones among them) that are resources in the single-car app. The tick's arithmetic is the same
+//! functions the single-car app runs ([`timeline_step`], [`sample_tick`], the vehicle systems),
+//! and cars never touch each other (the cars' collision group meets only the pad's, and the
+//! suspension rays see fixed colliders only), so every car's telemetry is bit for bit the one
+//! of its scene run alone (the test `a_batch_gives_each_car_its_solo_run_bit_for_bit`). A car
+//! whose run is over is despawned at once and costs nothing while the others run on.
+//!
+//! Scenes with different physics steps cannot share a rapier step: [`run_batch`] groups them by
+//! step and runs one app per group.
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use bevy::app::ScheduleRunnerPlugin;
+use bevy::ecs::schedule::SingleThreadedExecutor;
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_rapier3d::prelude::*;
+
+use super::plugin::{SimSystems, deterministic_schedules};
+use super::restart::{PadQueryable, mark_pad_queryable};
+use super::settings::{SimClock, SimSettings, StopAtTick};
+use super::source::timeline_step;
+use super::stop::SimStatus;
+use super::telemetry::{RunState, Telemetry, sample_tick};
+use crate::scene::Scene;
+use crate::vehicle::{self, Car, CarCommand, CarSurface, spawn_car};
+
+/// Virtual time handed to the app per update, as the single-car runner does (many fixed ticks per
+/// update, under `Time<Virtual>`'s 250 ms clamp).
+const CHUNK: Duration = Duration::from_millis(100);
+
+/// One car's run in a batch: what the single-car app keeps in its resources.
+#[derive(Component)]
+struct CarRun {
+    /// The car's place in the batch's input.
+    slot: usize,
+    settings: SimSettings,
+    clock: SimClock,
+    status: SimStatus,
+    telemetry: Telemetry,
+}
+
+/// The batch's cars waiting for the pad (every car starts on a pad rapier has stepped with, as
+/// the single-car app's first car does), and the finished runs by slot.
+#[derive(Resource, Default)]
+struct BatchSlots {
+    waiting: Vec<(usize, SimSettings, Car)>,
+    finished: Vec<Option<(Telemetry, SimStatus, u64)>>,
+    running: usize,
+}
+
+/// A batch car's run that has reached its end.
+pub struct BatchRun {
+    /// The run's telemetry.
+    pub telemetry: Telemetry,
+    /// How the run ended.
+    pub status: SimStatus,
+    /// Ticks the car ran (the launch included).
+    pub ticks: u64,
+    /// This car's share of the batch's wall-clock time, start-up included (s): the batch's time
+    /// split in proportion to the ticks each car ran.
+    pub wall_time_s: f64,
+    /// (simulated s, this car's share of the stepping wall s), as
+    /// [`super::FinishedRun::stepping_s`]; `None` when the batch fitted in one update.
+    pub stepping_s: Option<(f64, f64)>,
+    /// Names of the driveline's actuators ("B1", "C2", ...; "a1"/"a2" when it has none).
+    pub actuator_names: [String; 2],
+}
+
+/// Runs every (scene, car) to its end, the scenes of one physics step as cars of one app, and
+/// returns the runs in input order.
+pub fn run_batch(runs: Vec<(Scene, Car)>) -> Vec<BatchRun> {
+    let mut groups: BTreeMap<Duration, Vec<(usize, SimSettings, Car)>> = BTreeMap::new();
+    for (slot, (scene, car)) in runs.into_iter().enumerate() {
+        let settings = SimSettings::new(scene);
+        groups
+            .entry(settings.step)
+            .or_default()
+            .push((slot, settings, car));
+    }
+    let mut out: Vec<Option<BatchRun>> = Vec::new();
+    for (step, group) in groups {
+        for (slot, run) in run_group(step, group) {
+            if out.len() <= slot {
+                out.resize_with(slot + 1, || None);
+            }
+            out[slot] = Some(run);
+        }
+    }
+    out.into_iter()
+        .map(|r| r.expect("every slot of the batch ran"))
+        .collect()
+}
+
+/// Runs one group of the same step in one app.
+fn run_group(step: Duration, group: Vec<(usize, SimSettings, Car)>) -> Vec<(usize, BatchRun)> {
+    let names: Vec<(usize, [String; 2])> = group
+        .iter()
+        .map(|(slot, _, car)| (*slot, actuator_names(car)))
+        .collect();
+    let slots = names.iter().map(|(s, _)| s + 1).max().unwrap_or(0);
+    let mut app = batch_app(step, group, slots);
+    let start = Instant::now();
+    let mut stepping_from: Option<Instant> = None;
+    loop {
+        app.update();
+        let batch = app.world().resource::<BatchSlots>();
+        if batch.waiting.is_empty() && batch.running == 0 {
+            break;
+        }
+        stepping_from.get_or_insert_with(Instant::now);
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let stepping_wall_s = stepping_from.map(|t0| t0.elapsed().as_secs_f64());
+    let mut batch = app.world_mut().resource_mut::<BatchSlots>();
+    let finished = std::mem::take(&mut batch.finished);
+    let total_ticks: u64 = finished.iter().flatten().map(|(_, _, t)| *t).sum();
+    let share = |ticks: u64| {
+        if total_ticks > 0 {
+            ticks as f64 / total_ticks as f64
+        } else {
+            0.0
+        }
+    };
+    let dt = step.as_secs_f64();
+    let mut finished = finished;
+    names
+        .into_iter()
+        .map(|(slot, actuator_names)| {
+            let (telemetry, status, ticks) = finished[slot].take().expect("the car finished");
+            let run = BatchRun {
+                telemetry,
+                status,
+                ticks,
+                wall_time_s: wall_s * share(ticks),
+                stepping_s: stepping_wall_s.map(|w| (ticks as f64 * dt, w * share(ticks))),
+                actuator_names,
+            };
+            (slot, run)
+        })
+        .collect()
+}
+
+fn actuator_names(car: &Car) -> [String; 2] {
+    std::array::from_fn(|a| {
+        car.driveline
+            .actuators
+            .get(a)
+            .map_or_else(|| format!("a{}", a + 1), |x| x.name.clone())
+    })
+}
+
+/// The headless app of one batch: the pad, rapier at the step, the tick's sets as
+/// [`super::SimPlugin`] orders them, and the batch's own per-car systems.
+fn batch_app(step: Duration, group: Vec<(usize, SimSettings, Car)>, slots: usize) -> App {
+    let mut app = App::new();
+    let running = 0;
+    app.add_plugins((
+        MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
+        TransformPlugin,
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK))
+    .insert_resource(Time::<Fixed>::from_duration(step))
+    .insert_resource(TimestepMode::Fixed {
+        dt: step.as_secs_f64() as f32,
+        substeps: 1,
+    })
+    .add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule())
+    .insert_resource(BatchSlots {
+        waiting: group,
+        finished: (0..slots).map(|_| None).collect(),
+        running,
+    })
+    .init_resource::<PadQueryable>()
+    .configure_sets(
+        FixedUpdate,
+        (
+            SimSystems::Timeline,
+            SimSystems::Command,
+            SimSystems::CommandReady,
+            SimSystems::Vehicle,
+        )
+            .chain()
+            .before(PhysicsSet::SyncBackend),
+    )
+    .configure_sets(
+        FixedUpdate,
+        (SimSystems::Sample, SimSystems::Sampled)
+            .chain()
+            .after(PhysicsSet::Writeback),
+    )
+    .add_systems(Startup, |mut commands: Commands| {
+        vehicle::spawn_pad(&mut commands);
+    })
+    .add_systems(PreUpdate, spawn_cars)
+    .add_systems(
+        FixedUpdate,
+        (
+            mark_pad_queryable
+                .after(PhysicsSet::StepSimulation)
+                .run_if(|q: Res<PadQueryable>| !q.0),
+            batch_timeline.in_set(SimSystems::Timeline),
+            (
+                vehicle::suspension_rays,
+                vehicle::tires_and_driveline,
+                vehicle::apply_body_forces,
+            )
+                .chain()
+                .in_set(SimSystems::Vehicle),
+            batch_sample.in_set(SimSystems::Sample),
+        ),
+    );
+    app.finish();
+    app.cleanup();
+    deterministic_schedules(&mut app);
+    // One thread per batch: parallel batches use the other cores.
+    for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
+        schedule.set_executor(SingleThreadedExecutor::new());
+    }
+    app
+}
+
+/// Spawns the waiting cars once rapier has stepped with the pad, each with its own run.
+fn spawn_cars(
+    mut commands: Commands,
+    mut batch: ResMut<BatchSlots>,
+    pad_queryable: Res<PadQueryable>,
+) {
+    if !pad_queryable.0 || batch.waiting.is_empty() {
+        return;
+    }
+    for (slot, settings, car) in std::mem::take(&mut batch.waiting) {
+        let run = CarRun {
+            slot,
+            telemetry: Telemetry::for_run(&settings, &car),
+            clock: SimClock::default(),
+            status: SimStatus::default(),
+            settings,
+        };
+        let surface = CarSurface(run.settings.scene.surface.clone());
+        let car = spawn_car(&mut commands, car);
+        commands
+            .entity(car)
+            .insert((run, CarCommand::default(), surface));
+        batch.running += 1;
+    }
+}
+
+/// Each car's timeline writes its own command (a batch has no driver and no replay).
+fn batch_timeline(mut cars: Query<(&mut CarRun, &mut CarCommand)>) {
+    for (mut run, mut command) in &mut cars {
+        let run = &mut *run;
+        command.0 = timeline_step(&run.settings, run.clock, &mut run.telemetry);
+    }
+}
+
+/// Each car's sample and stop decision; a finished car hands its run to [`BatchSlots`] and is
+/// despawned (with its collider), so it costs nothing while the others run on.
+fn batch_sample(
+    mut commands: Commands,
+    mut batch: ResMut<BatchSlots>,
+    mut cars: Query<(
+        Entity,
+        &mut CarRun,
+        &CarCommand,
+        &Car,
+        &Transform,
+        &Velocity,
+    )>,
+) {
+    for (entity, mut run, command, car, tf, vel) in &mut cars {
+        let run = &mut *run;
+        let state = RunState {
+            settings: &run.settings,
+            clock: &mut run.clock,
+            status: &mut run.status,
+            telemetry: &mut run.telemetry,
+            stop_at: StopAtTick::default(),
+        };
+        if sample_tick(state, &command.0, car, tf, vel) {
+            let telemetry = std::mem::take(&mut run.telemetry);
+            let status = std::mem::take(&mut run.status);
+            batch.finished[run.slot] = Some((telemetry, status, run.clock.tick));
+            batch.running -= 1;
+            commands.entity(entity).despawn();
+        }
+    }
+}
