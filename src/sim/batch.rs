@@ -100,6 +100,29 @@ pub fn run_batch(runs: Vec<(Scene, Car)>) -> Vec<BatchRun> {
         .collect()
 }
 
+/// The app of a batch whose scenes all have the same physics step (not yet updated; each update
+/// runs 100 ms of every car's run), for a benchmark; [`run_batch`] runs it to the end. Fails,
+/// naming the two scenes, when their steps differ.
+pub fn batch_headless_app(runs: Vec<(Scene, Car)>) -> anyhow::Result<App> {
+    let group: Vec<(usize, SimSettings, Car)> = runs
+        .into_iter()
+        .enumerate()
+        .map(|(slot, (scene, car))| (slot, SimSettings::new(scene), car))
+        .collect();
+    let step = group.first().map_or(Duration::from_millis(5), |g| g.1.step);
+    if let Some((_, other, _)) = group.iter().find(|g| g.1.step != step) {
+        anyhow::bail!(
+            "batch: scene {} has step_s {} s, the first scene {} s; a batch's scenes share one \
+             step",
+            other.scene.name,
+            other.dt_s(),
+            step.as_secs_f64()
+        );
+    }
+    let slots = group.len();
+    Ok(batch_app(step, group, slots))
+}
+
 /// Runs one group of the same step in one app.
 fn run_group(step: Duration, group: Vec<(usize, SimSettings, Car)>) -> Vec<(usize, BatchRun)> {
     let names: Vec<(usize, [String; 2])> = group

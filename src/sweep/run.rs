@@ -8,9 +8,11 @@ use super::shard::Shard;
 use super::store::SweepDir;
 use super::table::ResultRow;
 
-/// Chunks hold this many points per worker thread: big enough that every core stays busy, small
-/// enough that a killed sweep loses little.
-const POINTS_PER_THREAD_PER_CHUNK: usize = 2;
+/// Points run as the cars of one app ([`crate::analysis::run_scenes`]), one such batch per worker
+/// thread at a time: the batch shares Bevy's and rapier's per-tick cost between its cars.
+/// Measured (benches/batch_realtime.rs, the real-time factor per car against N), the gain has
+/// levelled off by 16 cars while a chunk stays small enough that a killed sweep loses little.
+const BATCH_SIZE: usize = 16;
 
 /// What one invocation did.
 #[derive(Debug, Clone)]
@@ -66,12 +68,25 @@ pub fn run_shard(
         .collect();
     let total = mine.len();
     progress(resumed, total);
-    let chunk = POINTS_PER_THREAD_PER_CHUNK * rayon::current_num_threads().max(1);
+    // At least two chunks per worker, so that a sweep killed part way has kept its first ones;
+    // at most a full batch per worker.
+    let threads = rayon::current_num_threads().max(1);
+    let chunk = threads * todo.len().div_ceil(2 * threads).clamp(1, BATCH_SIZE);
     let mut new_rows = Vec::new();
     for points in todo.chunks(chunk) {
+        // One batch per worker: the chunk split evenly, so the last chunk keeps every core busy.
+        let per_batch = points.len().div_ceil(threads);
         let done: Vec<ResultRow> = points
-            .par_iter()
-            .map(|p| ResultRow::new(p, &crate::analysis::run_scene(&p.scene, |_| {})))
+            .par_chunks(per_batch.max(1))
+            .flat_map_iter(|batch| {
+                let scenes: Vec<_> = batch.iter().map(|p| p.scene.clone()).collect();
+                let runs = crate::analysis::run_scenes(&scenes);
+                batch
+                    .iter()
+                    .zip(runs)
+                    .map(|(p, run)| ResultRow::new(p, &run))
+                    .collect::<Vec<_>>()
+            })
             .collect();
         dir.write_part(shard, &done)?;
         new_rows.extend(done);
