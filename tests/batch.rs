@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use tvdsim::analysis::{RunResult, run_scene, run_scenes};
-use tvdsim::scene::{ControlMode, Outcome, Schedule, Scene, load_scene};
+use tvdsim::scene::{ControlMode, Outcome, Scene, Schedule, load_scene};
 
 fn scene(path: &str) -> Scene {
     load_scene(Path::new(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
@@ -93,12 +93,21 @@ fn a_batch_gives_each_car_its_solo_run_bit_for_bit() {
         "the spinner did not spin: {}",
         spin.outcome_reason
     );
-    assert!(solo.iter().any(|r| r.summary.sim_time_s > spin.sim_time_s + 1.0));
+    assert!(
+        solo.iter()
+            .any(|r| r.summary.sim_time_s > spin.sim_time_s + 1.0)
+    );
     for ((s, alone), together) in scenes.iter().zip(&solo).zip(batch) {
         let together = together.unwrap_or_else(|e| panic!("{}: {e:#}", s.name));
         assert!(!alone.history.is_empty(), "{}", s.name);
         let (a, b) = (physics_of(alone), physics_of(&together));
-        assert!(a.0 == b.0, "{}: summaries differ\nalone {}\nbatch {}", s.name, a.0, b.0);
+        assert!(
+            a.0 == b.0,
+            "{}: summaries differ\nalone {}\nbatch {}",
+            s.name,
+            a.0,
+            b.0
+        );
         assert!(a.1 == b.1, "{}: telemetry histories differ", s.name);
         assert_eq!(a.2, b.2, "{}", s.name);
     }

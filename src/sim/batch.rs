@@ -33,6 +33,12 @@ use super::telemetry::{RunState, Telemetry, sample_tick};
 use crate::scene::Scene;
 use crate::vehicle::{self, Car, CarCommand, CarSurface, spawn_car};
 
+/// Cars in one batch for the callers that run many scenes (the sweep, the paper's studies): the
+/// real-time factor per car measured against N (benches/batch_realtime.rs) has levelled off by
+/// here, and rapier's broad phase, which meets every pair of cars (all start at the origin) before
+/// their collision groups part them, grows as N squared beyond it.
+pub const BATCH_CARS: usize = 16;
+
 /// Virtual time handed to the app per update, as the single-car runner does (many fixed ticks per
 /// update, under `Time<Virtual>`'s 250 ms clamp).
 const CHUNK: Duration = Duration::from_millis(100);

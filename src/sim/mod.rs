@@ -31,7 +31,7 @@ mod source;
 mod stop;
 mod telemetry;
 
-pub use batch::{BatchRun, batch_headless_app, run_batch};
+pub use batch::{BATCH_CARS, BatchRun, batch_headless_app, run_batch};
 pub use csv_out::write_csv;
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};

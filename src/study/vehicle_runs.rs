@@ -4,10 +4,11 @@
 use rayon::prelude::*;
 
 use super::paper_scenes::paper_scene;
-use crate::analysis::{RunResult, run_scene};
+use crate::analysis::{RunResult, run_scenes};
 use crate::driveline::DrivelineKind;
 use crate::plot::Series;
 use crate::scene::{Scene, Schedule};
+use crate::sim::BATCH_CARS;
 
 /// When the paper's steer comes on (s), as in its scenes' steer and actuator schedules.
 pub const ENGAGE_S: f64 = 0.2;
@@ -76,17 +77,25 @@ pub fn actuator_label(kind: DrivelineKind, index: Option<usize>) -> String {
     }
 }
 
-/// Runs the scene of every case of a study's plan on all cores; each case comes back with its run,
-/// in plan order.
+/// Runs the scene of every case of a study's plan on all cores, as batches of cars in one app
+/// each ([`run_scenes`], one batch per core, each car's run the same as alone); each case comes
+/// back with its run, in plan order.
 pub fn run_plan<P: Send>(
     plan: Vec<P>,
     scene_of: impl Fn(&P) -> Scene + Sync,
 ) -> anyhow::Result<Vec<(P, RunResult)>> {
-    plan.into_par_iter()
-        .map(|p| {
-            let r = run_scene(&scene_of(&p), |_| {})?;
-            Ok((p, r))
-        })
+    let scenes: Vec<Scene> = plan.iter().map(&scene_of).collect();
+    let per_batch = scenes
+        .len()
+        .div_ceil(rayon::current_num_threads().max(1))
+        .clamp(1, BATCH_CARS);
+    let runs: Vec<anyhow::Result<RunResult>> = scenes
+        .par_chunks(per_batch)
+        .flat_map_iter(run_scenes)
+        .collect();
+    plan.into_iter()
+        .zip(runs)
+        .map(|(p, r)| Ok((p, r?)))
         .collect()
 }
 

@@ -9,10 +9,8 @@ use super::store::SweepDir;
 use super::table::ResultRow;
 
 /// Points run as the cars of one app ([`crate::analysis::run_scenes`]), one such batch per worker
-/// thread at a time: the batch shares Bevy's and rapier's per-tick cost between its cars.
-/// Measured (benches/batch_realtime.rs, the real-time factor per car against N), the gain has
-/// levelled off by 16 cars while a chunk stays small enough that a killed sweep loses little.
-const BATCH_SIZE: usize = 16;
+/// thread at a time, so the batch shares Bevy's and rapier's per-tick cost between its cars.
+const BATCH_SIZE: usize = crate::sim::BATCH_CARS;
 
 /// What one invocation did.
 #[derive(Debug, Clone)]

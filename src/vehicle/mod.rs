@@ -29,7 +29,8 @@ pub use spawn::{
     BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, CAR_GROUP, PAD_GROUP, TestPad, spawn_car, spawn_pad,
 };
 pub use surface::{
-    CarSurface, FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion, SurfaceSpec,
+    CarSurface, FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion,
+    SurfaceSpec,
 };
 pub use systems::{apply_body_forces, suspension_rays, tires_and_driveline};
 pub use yaw_control::{

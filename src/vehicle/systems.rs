@@ -195,10 +195,7 @@ pub fn tires_and_driveline(
         return;
     }
     for (mut car, tf, vel, own_command, own_surface) in &mut cars {
-        let Some(command) = own_command
-            .map(|c| &c.0)
-            .or(app_command.as_deref())
-        else {
+        let Some(command) = own_command.map(|c| &c.0).or(app_command.as_deref()) else {
             continue;
         };
         let surface = own_surface
