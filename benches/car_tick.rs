@@ -48,7 +48,7 @@ fn bench_car_tick(c: &mut Criterion) {
                 &tf,
                 std::hint::black_box(&vel),
                 &command,
-                surface.as_ref(),
+                surface.as_ref().map(|s| &s.0),
                 dt,
                 &mut loads,
             )
