@@ -80,34 +80,6 @@ impl Curve {
         let bx = self.b * x;
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
     }
-
-    /// `(self.eval(slip), dy/dslip)`, the value the same bit for bit. With `u = B x - E (B x -
-    /// atan(B x))`: `dy/dx = D cos(C atan u) C / (1 + u^2) B (1 - E + E / (1 + (B x)^2))`, E
-    /// held at its value on this side of `x = 0` (where it may jump through `PEX4`).
-    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
-        let x = slip + self.sh;
-        let bx = self.b * x;
-        let u = bx - self.e * (bx - bx.atan());
-        let angle = self.c * u.atan();
-        let (sin, cos) = angle.sin_cos();
-        let du_dx = self.b * (1.0 - self.e + self.e / (1.0 + bx * bx));
-        (
-            self.d * sin + self.sv,
-            self.d * cos * self.c / (1.0 + u * u) * du_dx,
-        )
-    }
-}
-
-/// `cos(atan x)` as `1 / sqrt(1 + x^2)`, the same function (one square root instead of an
-/// arctangent and a cosine; it differs from the two-call form in the last bits only).
-fn cos_atan(x: f64) -> f64 {
-    1.0 / (1.0 + x * x).sqrt()
-}
-
-/// `sin(2 atan x)` as `2 x / (1 + x^2)`, the same function (no transcendental call; it differs
-/// from the two-call form in the last bits only).
-pub(crate) fn sin_2atan(x: f64) -> f64 {
-    2.0 * x / (1.0 + x * x)
 }
 
 /// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
@@ -234,7 +206,7 @@ fn lateral_curve(
             .min(1.0); // (4.E24)
     let ky = c.pky1
         * fz0
-        * sin_2atan(fz_n / nonzero(c.pky2 * fz0))
+        * (2.0 * (fz_n / nonzero(c.pky2 * fz0)).atan()).sin()
         * (1.0 - c.pky3 * gamma_rad.abs())
         * c.lky; // (4.E25)
     let by = ky / nonzero(cy * dy); // (4.E26)
@@ -259,16 +231,6 @@ fn lateral_curve(
 fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
-}
-
-/// `(weighting_kernel(b, c, e, x), d/db of it)`, the value the same bit for bit: with `v = b x -
-/// e (b x - atan(b x))`, `d/db = -sin(c atan v) c / (1 + v^2) x (1 - e + e / (1 + (b x)^2))`.
-fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
-    let bx = b * x;
-    let v = bx - e * (bx - bx.atan());
-    let (sin, cos) = (c * v.atan()).sin_cos();
-    let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
-    (cos, -sin * c / (1.0 + v * v) * dv_db)
 }
 
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
@@ -348,13 +310,13 @@ impl AtSlipAngle {
         let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
         let mu_y = fy_curve.d / fz_n;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
-        let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
+        let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
         let cyk = c.rcy1; // (4.E63)
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
         let dvyk = mu_y
             * fz_n
             * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
-            * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
+            * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
         Self {
             usable,
             fz_n,
@@ -388,38 +350,12 @@ impl AtSlipAngle {
     fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
         let fx_curve = self.fx_shape.curve(kappa);
         let fx0 = fx_curve.eval(kappa); // (4.E9)
-        let bxa = self.rbx1 * cos_atan(self.rbx2 * kappa) * self.lxal; // (4.E54)
+        let bxa = self.rbx1 * (self.rbx2 * kappa).atan().cos() * self.lxal; // (4.E54)
         let gxa = normalised(
             weighting_kernel(bxa, self.cxa, self.exa, self.alpha_s),
             weighting_kernel(bxa, self.cxa, self.exa, self.shxa), // (4.E52)
         ); // (4.E51)
         (gxa * fx0, fx_curve, fx0, gxa) // (4.E50)
-    }
-
-    /// `(self.fx_n(kappa), dFx/dkappa)`, the force the same bit for bit, the slope in closed
-    /// form: the derivative of (4.E50) `Fx = Gxa Fx0` through Fx0 (4.E9) and through Gxa's
-    /// kappa-dependent Bxa (4.E54), `dBxa/dkappa = -RBX1 LXAL RBX2 z / (1 + z^2)^(3/2)` with
-    /// `z = RBX2 kappa`. Ex, Exa and the shifts do not depend on kappa (Ex only jumps with the
-    /// sign of `kappa + SHx`, and is taken on this side).
-    pub(crate) fn fx_and_slope(&self, kappa: f64) -> (f64, f64) {
-        if !self.usable || !kappa.is_finite() {
-            return (0.0, 0.0);
-        }
-        let fx_curve = self.fx_shape.curve(kappa);
-        let (fx0, dfx0) = fx_curve.eval_with_slope(kappa); // (4.E9)
-        let z = self.rbx2 * kappa;
-        let q = cos_atan(z);
-        let bxa = self.rbx1 * q * self.lxal; // (4.E54)
-        let dbxa = -self.rbx1 * self.lxal * self.rbx2 * z * q * q * q;
-        let (kn, dkn) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.alpha_s);
-        let (kd, dkd) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.shxa); // (4.E52)
-        let gxa = normalised(kn, kd); // (4.E51)
-        let dgxa_db = if kd.abs() > TINY {
-            (dkn - gxa * dkd) / kd
-        } else {
-            dkn
-        };
-        (gxa * fx0, dgxa_db * dbxa * fx0 + gxa * dfx0) // (4.E50)
     }
 
     /// `self.forces(kappa).fx_n` alone, the same number bit for bit, without the lateral half.
