@@ -139,6 +139,13 @@ pub(crate) struct PlayArgs {
     /// Start playback this many seconds into the timeline.
     #[arg(long, default_value_t = 0.0)]
     pub(crate) at: f64,
+    /// Graphics quality: low, medium, high, or auto (low on a software renderer such as
+    /// llvmpipe, high on a GPU); G cycles it in the window.
+    #[arg(long, default_value = "auto", value_name = "LEVEL")]
+    pub(crate) quality: crate::gui::QualityRequest,
+    /// The window's size in pixels, WIDTHxHEIGHT (default: fitted to the screen).
+    #[arg(long, value_name = "WxH")]
+    pub(crate) size: Option<crate::gui::WindowSize>,
 }
 
 // `tvdsim replay verify FILE`.
@@ -187,6 +194,13 @@ pub(crate) struct DriveArgs {
     /// window closes; an existing file is never replaced).
     #[arg(long)]
     pub(crate) record: Option<PathBuf>,
+    /// Graphics quality: low, medium, high, or auto (low on a software renderer such as
+    /// llvmpipe, high on a GPU); G cycles it in the window.
+    #[arg(long, default_value = "auto", value_name = "LEVEL")]
+    pub(crate) quality: crate::gui::QualityRequest,
+    /// The window's size in pixels, WIDTHxHEIGHT (default: fitted to the screen).
+    #[arg(long, value_name = "WxH")]
+    pub(crate) size: Option<crate::gui::WindowSize>,
 }
 
 // `tvdsim paper`: which studies, and where their files go.
@@ -328,12 +342,14 @@ mod tests {
         };
         let default = DriveArgs::default();
         assert_eq!(
-            (d.scene, d.screenshot, d.after, d.record),
+            (d.scene, d.screenshot, d.after, d.record, d.quality, d.size),
             (
                 default.scene,
                 default.screenshot,
                 default.after,
-                default.record
+                default.record,
+                default.quality,
+                default.size
             )
         );
     }

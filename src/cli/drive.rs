@@ -29,6 +29,8 @@ pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
         screenshot: args.screenshot.clone(),
         after_s: args.after,
         record: args.record.clone(),
+        quality: args.quality,
+        size: args.size.unwrap_or_default(),
     };
     open_window(scene, options, None)
 }

@@ -4,7 +4,10 @@
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+
 use super::WindowSet;
+use super::quality::Quality;
 use super::vehicle_visual::CarVisualRoot;
 
 /// Which camera the window looks through.
@@ -50,7 +53,8 @@ impl CameraMode {
 /// The camera, its modes and its mouse controls.
 pub fn plugin(app: &mut App) {
     app.insert_resource(CameraMode::Chase)
-        .add_systems(Startup, spawn_camera)
+        .add_systems(Startup, spawn_camera.after(super::view::setup_view))
+        .add_systems(Update, apply_quality.in_set(WindowSet::Views))
         .add_systems(
             Update,
             (orbit_controls, follow_car)
@@ -59,12 +63,53 @@ pub fn plugin(app: &mut App) {
         );
 }
 
-fn spawn_camera(mut commands: Commands) {
+/// The 3-D camera renders into the view's texture (see [`super::view`]); its MSAA and
+/// tonemapping follow the quality.
+fn spawn_camera(mut commands: Commands, view: Res<super::view::View3d>, quality: Res<Quality>) {
+    let knobs = quality.knobs();
     commands.spawn((
         Camera3d::default(),
-        Msaa::Sample4,
+        Camera {
+            order: -1,
+            ..default()
+        },
+        super::view::target(&view),
+        msaa(knobs.msaa_samples),
+        tonemapping(knobs.tonemapping),
         Transform::from_xyz(-10.0, 4.0, 0.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
+}
+
+fn msaa(samples: u32) -> Msaa {
+    match samples {
+        0 | 1 => Msaa::Off,
+        2 => Msaa::Sample2,
+        4 => Msaa::Sample4,
+        _ => Msaa::Sample8,
+    }
+}
+
+fn tonemapping(on: bool) -> (Tonemapping, DebandDither) {
+    if on {
+        (Tonemapping::default(), DebandDither::Enabled)
+    } else {
+        (Tonemapping::None, DebandDither::Disabled)
+    }
+}
+
+/// A quality change reaches the 3-D camera.
+fn apply_quality(
+    quality: Res<Quality>,
+    mut cams: Query<(&mut Msaa, &mut Tonemapping, &mut DebandDither), With<Camera3d>>,
+) {
+    if !quality.is_changed() {
+        return;
+    }
+    let knobs = quality.knobs();
+    for (mut m, mut t, mut d) in &mut cams {
+        *m = msaa(knobs.msaa_samples);
+        (*t, *d) = tonemapping(knobs.tonemapping);
+    }
 }
 
 fn orbit_controls(

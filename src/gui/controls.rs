@@ -30,8 +30,10 @@ pub struct Editor {
 
 /// The control panel and its editor, in the window that drives.
 pub fn plugin(app: &mut App) {
-    app.add_systems(Startup, init_editor)
-        .add_systems(EguiPrimaryContextPass, control_panel);
+    app.add_systems(Startup, init_editor).add_systems(
+        EguiPrimaryContextPass,
+        control_panel.run_if(super::window_size::window_settled),
+    );
 }
 
 fn init_editor(mut commands: Commands, settings: Res<SimSettings>) {
@@ -78,9 +80,13 @@ fn control_panel(
     let control_status = cars
         .single()
         .map_or(ControlStatus::Off, |c| c.yaw_control.state.status);
+    // On a narrow window the open panel would cover the car in the middle of the 3-D view: it
+    // starts collapsed there (its state is egui's from then on).
+    let roomy = ctx.viewport_rect().width() >= super::window_size::ROOMY_WIDTH;
     egui::Window::new("Controls")
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 200.0])
         .default_width(330.0)
+        .default_open(roomy)
         .show(ctx, |ui| {
             let ed = &mut *editor;
             ui.horizontal(|ui| {

@@ -11,24 +11,30 @@ mod controls;
 mod course;
 mod file_browser;
 mod gamepad;
+mod history;
 mod input;
 mod lever;
 mod pad;
 mod palette;
 mod panels;
 mod playback;
+mod quality;
 mod recording;
 mod screenshot;
 mod stepping;
 mod surface;
 mod vehicle_visual;
+mod view;
+mod window_size;
 
+pub use history::{HISTORY_S, WindowHistory};
 pub use playback::Playback;
+pub use quality::{Quality, QualityKnobs, QualityReason, QualityRequest, auto_quality};
+pub use window_size::{WindowSize, fit_to_monitor};
 
 use std::path::PathBuf;
 
 use bevy::prelude::*;
-use bevy::window::WindowResolution;
 use bevy_egui::EguiPlugin;
 
 use crate::replay::ReplayPlugin;
@@ -45,6 +51,10 @@ pub struct DriveOptions {
     pub after_s: f64,
     /// Record from the start into this file (driving only).
     pub record: Option<PathBuf>,
+    /// `--quality`: a level, or auto from the adapter.
+    pub quality: QualityRequest,
+    /// `--size`: the window's size; by default it fits the monitor it opens on.
+    pub size: WindowSize,
 }
 
 /// What the window does with the simulation.
@@ -94,6 +104,16 @@ impl Plugin for GuiPlugin {
                     .chain(),
             )
             .add_plugins(EguiPlugin::default())
+            .add_plugins((
+                quality::QualityPlugin {
+                    request: self.options.quality,
+                },
+                window_size::WindowSizePlugin {
+                    size: self.options.size,
+                },
+                view::plugin,
+                history::plugin,
+            ))
             .add_plugins((
                 pad::plugin,
                 course::plugin,
@@ -151,7 +171,7 @@ pub fn run_window(
     app.add_plugins(DefaultPlugins.set(WindowPlugin {
         primary_window: Some(Window {
             title,
-            resolution: WindowResolution::new(1600, 900),
+            resolution: options.size.initial(),
             ..default()
         }),
         ..default()

@@ -4,7 +4,8 @@
 use bevy::prelude::*;
 
 use super::WindowSet;
-use crate::sim::Telemetry;
+use super::history::WindowHistory;
+use super::quality::Quality;
 use crate::vehicle::Car;
 
 /// Skid-pad circles, centred 60 m to the left of the start line (m).
@@ -25,27 +26,28 @@ pub fn plugin(app: &mut App) {
             ..default()
         })
         .add_systems(Startup, spawn_pad)
-        .add_systems(Update, draw_markings.in_set(WindowSet::Views));
+        .add_systems(
+            Update,
+            (shadows_follow_quality, draw_markings).in_set(WindowSet::Views),
+        );
 }
 
 fn spawn_pad(
+    quality: Res<Quality>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
 ) {
     commands.spawn((
+        PadMesh,
         Mesh3d(meshes.add(Plane3d::default().mesh().size(PAD_SIZE_M, PAD_SIZE_M))),
-        MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(0.22, 0.22, 0.24),
-            perceptual_roughness: 0.95,
-            ..default()
-        })),
+        MeshMaterial3d(materials.add(pad_material(quality.knobs().lit_pad))),
         Transform::from_xyz(0.0, -0.002, 0.0),
     ));
     commands.spawn((
         DirectionalLight {
             illuminance: 12_000.0,
-            shadow_maps_enabled: true,
+            shadow_maps_enabled: quality.knobs().shadows,
             ..default()
         },
         Transform::from_xyz(30.0, 80.0, 40.0).looking_at(Vec3::ZERO, Vec3::Y),
@@ -63,12 +65,57 @@ fn spawn_pad(
     }
 }
 
+/// The sun casts shadows and the pad is lit only at the qualities that draw them (their cost on
+/// llvmpipe is in the README's frame-time breakdown: the lit pad is most of a frame).
+fn shadows_follow_quality(
+    quality: Res<Quality>,
+    mut lights: Query<&mut DirectionalLight>,
+    pads: Query<&MeshMaterial3d<StandardMaterial>, With<PadMesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
+    if !quality.is_changed() {
+        return;
+    }
+    let knobs = quality.knobs();
+    for mut l in &mut lights {
+        l.shadow_maps_enabled = knobs.shadows;
+    }
+    for m in &pads {
+        if let Some(mut m) = materials.get_mut(&m.0) {
+            *m = pad_material(knobs.lit_pad);
+        }
+    }
+}
+
+/// The asphalt: lit by the sun and the sky (PBR), or unlit in the colour the lit pad shows at
+/// High quality (measured from a screenshot: about (119, 119, 125) of 255), so the pad looks the
+/// same at every quality.
+fn pad_material(lit: bool) -> StandardMaterial {
+    if lit {
+        StandardMaterial {
+            base_color: Color::srgb(0.22, 0.22, 0.24),
+            perceptual_roughness: 0.95,
+            ..default()
+        }
+    } else {
+        StandardMaterial {
+            base_color: Color::srgb_u8(119, 119, 125),
+            unlit: true,
+            ..default()
+        }
+    }
+}
+
+/// The pad's plane, whose shading follows the quality.
+#[derive(Component)]
+struct PadMesh;
+
 /// Grid and distance lines around the car (drawn each frame, so the pad has no visible end) and
 /// the skid-pad circles.
 fn draw_markings(
     mut gizmos: Gizmos,
     cars: Query<&Transform, With<Car>>,
-    telemetry: Res<Telemetry>,
+    history: Res<WindowHistory>,
 ) {
     let centre = cars.single().map_or(Vec3::ZERO, |t| t.translation);
     let snap = |v: f32| (v / GRID_M).round() * GRID_M;
@@ -110,8 +157,8 @@ fn draw_markings(
             .resolution(128);
     }
     // the trail of the trajectory, on the pad (telemetry is in ISO axes: y left = Bevy -z)
-    let trail = telemetry
-        .history
+    let trail = history
+        .samples()
         .iter()
         .rev()
         .step_by(5)

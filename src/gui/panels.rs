@@ -6,11 +6,14 @@ use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use super::camera::CameraMode;
+use super::history::WindowHistory;
 use super::input::KEYS;
 use super::lever::lever_panel;
+use super::quality::{Quality, QualityReason};
+use super::view::View3d;
 use crate::analysis as metrics;
 use crate::sim::{CommandSource, Sample};
-use crate::sim::{SimClock, SimSettings, SimStatus, Telemetry};
+use crate::sim::{SimClock, SimSettings, SimStatus};
 use crate::vehicle::Car;
 use crate::vehicle::DriveCommand;
 
@@ -18,6 +21,17 @@ use crate::vehicle::DriveCommand;
 const PLOT_WINDOW_S: f64 = 10.0;
 /// Wall seconds over which the HUD's real-time factor is taken.
 const RTF_WINDOW_S: f64 = 3.0;
+/// The HUD's circle is fitted over at most this many seconds of the steady part (the most
+/// recent), and refitted at most every [`FIT_EVERY_S`] of scene time: a fit over the whole of a
+/// long drive every frame grew with the drive.
+const FIT_SPAN_S: f64 = 30.0;
+/// Scene seconds between two circle fits.
+const FIT_EVERY_S: f64 = 0.5;
+/// At most this many points per plotted line: about one per pixel column of the panel, so a
+/// line costs the same to tessellate however densely it was sampled.
+const MAX_PLOT_POINTS: usize = 600;
+/// The lever panel's widest default share of the window's width (the rest is the 3-D view).
+const PANEL_SHARE: f32 = 0.38;
 
 /// The lever diagram, the plots, the HUD and the key help.
 pub fn plugin(app: &mut App) {
@@ -27,31 +41,78 @@ pub fn plugin(app: &mut App) {
     app.add_systems(EguiPrimaryContextPass, draw_panels);
 }
 
-fn strip<'a>(recent: &'a [Sample], name: &str, f: impl Fn(&Sample) -> f64 + 'a) -> Line<'a> {
+/// Every `n`-th of `len` items so that at most [`MAX_PLOT_POINTS`] remain.
+fn thin_step(len: usize) -> usize {
+    len.div_ceil(MAX_PLOT_POINTS).max(1)
+}
+
+fn strip<'a>(recent: &[&Sample], name: &str, f: impl Fn(&Sample) -> f64 + 'a) -> Line<'a> {
+    let step = thin_step(recent.len());
     Line::new(
         name.to_string(),
-        PlotPoints::from_iter(recent.iter().map(move |s| [s.t_s, f(s)])),
+        PlotPoints::from_iter(recent.iter().step_by(step).map(move |s| [s.t_s, f(*s)])),
     )
+}
+
+/// The HUD's circle radius, refitted over a bounded recent part of the drive.
+#[derive(Default)]
+struct FitCache {
+    /// Scene time of the last fit, and the ring's push count then.
+    at: Option<(f64, u64)>,
+    radius_m: Option<f64>,
+}
+
+impl FitCache {
+    fn radius(&mut self, scene: &crate::scene::Scene, history: &WindowHistory) -> Option<f64> {
+        let now = history.last().map_or(0.0, |s| s.t_s);
+        let stale = match self.at {
+            None => true,
+            // a restart rewinds the time
+            Some((t, _)) => now < t || now - t >= FIT_EVERY_S,
+        };
+        if stale && self.at.map(|(_, n)| n) != Some(history.pushed()) {
+            let recent: Vec<Sample> = history.recent(FIT_SPAN_S).cloned().collect();
+            self.radius_m = metrics::radii(metrics::steady_part(scene, &recent)).circle_fit_m;
+            self.at = Some((now, history.pushed()));
+        }
+        self.radius_m
+    }
+}
+
+/// Plots are rebuilt at the quality's interval; in between the last frame's points are shown.
+#[derive(Default)]
+struct PlotCache {
+    built_at_s: Option<f64>,
+    recent: Vec<Sample>,
+    path: Vec<[f64; 2]>,
 }
 
 #[allow(clippy::too_many_arguments)]
 fn draw_panels(
     mut contexts: EguiContexts,
     cars: Query<&Car>,
-    telemetry: Res<Telemetry>,
+    history: Res<WindowHistory>,
+    quality_res: (ResMut<Quality>, ResMut<QualityReason>),
+    mut view: ResMut<View3d>,
     settings: Res<SimSettings>,
     status: Res<SimStatus>,
     command: Res<DriveCommand>,
     source: Res<CommandSource>,
-    mut camera: ResMut<CameraMode>,
-    mut forces: ResMut<super::vehicle_visual::ShowForces>,
-    time: Res<Time<Virtual>>,
-    real: Res<Time<Real>>,
+    view_toggles: (
+        ResMut<CameraMode>,
+        ResMut<super::vehicle_visual::ShowForces>,
+    ),
+    times: (Res<Time<Virtual>>, Res<Time<Real>>),
     clock: Res<SimClock>,
     diagnostics: Res<DiagnosticsStore>,
     timing: Res<super::stepping::PhysicsTiming>,
     mut recent_ticks: Local<std::collections::VecDeque<(f64, u64)>>,
+    mut caches: Local<(FitCache, PlotCache)>,
 ) -> Result {
+    let (mut quality, mut reason) = quality_res;
+    let (time, real) = times;
+    let (mut camera, mut forces) = view_toggles;
+    let (fit, plots) = &mut *caches;
     // real-time factor of the window: simulated over wall seconds in the last few wall seconds
     let now_s = real.elapsed_secs_f64();
     if recent_ticks.back().is_some_and(|&(_, t)| t > clock.tick) {
@@ -70,10 +131,26 @@ fn draw_panels(
     let ctx = contexts.ctx_mut()?;
     // between the two frames of a restart there is no car: the panels stay, without the lever
     let car = cars.single().ok();
-    let history = &telemetry.history;
     let now = history.last().map_or(0.0, |s| s.t_s);
-    let from = history.partition_point(|s| s.t_s < now - PLOT_WINDOW_S);
-    let recent = &history[from..];
+    let interval = quality.knobs().plot_interval_s;
+    if plots
+        .built_at_s
+        .is_none_or(|t| now < t || now - t >= interval)
+    {
+        plots.built_at_s = Some(now);
+        plots.recent.clear();
+        plots.recent.extend(history.recent(PLOT_WINDOW_S).cloned());
+        let all = history.samples();
+        plots.path.clear();
+        plots.path.extend(
+            all.iter()
+                .step_by(thin_step(all.len()))
+                .chain(all.back())
+                .map(|s| [s.x_m, s.y_m]),
+        );
+    }
+    let recent: Vec<&Sample> = plots.recent.iter().collect();
+    let recent = &recent[..];
 
     // egui 0.36 panels live in a Ui: one covering the whole viewport, behind everything.
     let mut viewport = egui::Ui::new(
@@ -83,8 +160,9 @@ fn draw_panels(
             .layer_id(egui::LayerId::background())
             .max_rect(ctx.viewport_rect()),
     );
+    let panel_width = (PANEL_SHARE * ctx.viewport_rect().width()).min(560.0);
     egui::Panel::left("lever")
-        .default_size(560.0)
+        .default_size(panel_width)
         .show(&mut viewport, |ui| {
             match car {
                 Some(car) => {
@@ -157,13 +235,15 @@ fn draw_panels(
                 .show(ui, |p| {
                     p.line(Line::new(
                         "path",
-                        PlotPoints::from_iter(history.iter().map(|s| [s.x_m, s.y_m])),
+                        PlotPoints::from_iter(plots.path.iter().copied()),
                     ));
                 });
         });
+    // the 3-D view fills what the panel leaves
+    super::view::paint(ctx, &mut view, viewport.available_rect_before_wrap());
 
     let last = history.last().cloned().unwrap_or_default();
-    let radius = metrics::radii(metrics::steady_part(&settings.scene, history)).circle_fit_m;
+    let radius = fit.radius(&settings.scene, &history);
     let fps = diagnostics
         .get(&FrameTimeDiagnosticsPlugin::FPS)
         .and_then(|d| d.smoothed())
@@ -201,6 +281,16 @@ fn draw_panels(
                 }
                 ui.checkbox(&mut forces.0, "force arrows (F)");
             });
+            ui.horizontal(|ui| {
+                ui.label("quality (G)");
+                for q in Quality::ALL {
+                    if ui.selectable_label(*quality == q, q.label()).clicked() && *quality != q {
+                        *quality = q;
+                        reason.0 = "chosen in the HUD".to_string();
+                    }
+                }
+            });
+            ui.monospace(format!("quality {}: {}", quality.label(), reason.0));
             ui.monospace(format!(
                 "{:.1} fps   time x{:.2}{}   real time x{:.2}",
                 fps,

@@ -38,6 +38,22 @@ pub struct PhysicsTiming {
     /// The last [`REPORTED_FRAMES`] frames (a long session must not grow without bound).
     frames: std::collections::VecDeque<FrameRecord>,
     sim_start: Option<(Instant, u64)>,
+    /// Process CPU seconds and frames recorded when the report's frames start.
+    cpu_start: Option<(f64, u64)>,
+    /// Frames recorded since the simulation started (the report keeps only the last ones).
+    frames_total: u64,
+}
+
+/// The process's CPU seconds so far (user + system, all threads: the software renderer's too),
+/// from /proc/self/stat; `None` where there is no /proc. On a shared machine the CPU time a frame
+/// takes is a steadier measure of its work than its wall time.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // fields after the command name (which may hold spaces) in parentheses; utime and stime
+    // are the 14th and 15th fields, in clock ticks of (on Linux, always) 1/100 s
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<f64>().ok();
+    Some((ticks(11)? + ticks(12)?) / 100.0)
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -100,6 +116,11 @@ fn end_frame(
         }
         timing.frames.push_back(record);
         timing.sim_start.get_or_insert((Instant::now(), clock.tick));
+        // from the second frame on, as the report's rates (the first compiles pipelines)
+        timing.frames_total += 1;
+        if timing.frames_total == 2 && timing.cpu_start.is_none() {
+            timing.cpu_start = process_cpu_s().map(|c| (c, 2));
+        }
     }
     timing.this_frame = Duration::ZERO;
     let next = max_advance(
@@ -137,6 +158,15 @@ fn report_on_exit(
         frames.len(),
         timing.tick_cost_s * 1e6
     );
+    if let (Some((c0, n0)), Some(c1)) = (timing.cpu_start, process_cpu_s())
+        && timing.frames_total > n0
+    {
+        let n = timing.frames_total - n0;
+        eprintln!(
+            "cpu: {:.0} ms per frame over {n} frames (process user + system time)",
+            (c1 - c0) * 1e3 / n as f64
+        );
+    }
 }
 
 #[cfg(test)]

@@ -26,6 +26,8 @@ pub(super) fn run(args: &PlayArgs) -> Result<(), Exit> {
         screenshot: args.screenshot.clone(),
         after_s: args.after,
         record: None,
+        quality: args.quality,
+        size: args.size.unwrap_or_default(),
     };
     let playback = crate::gui::Playback::new(replay, file.to_path_buf(), at_s);
     open_window(scene, options, Some(playback))
