@@ -83,12 +83,18 @@ impl Picture {
     }
 }
 
-/// Opens `scene` in the real window under xvfb, drives it to scene time `after_s` and takes a
-/// screenshot: the picture's path and the process's output (it must have succeeded).
-fn drive_screenshot(dir: &Path, scene: &str, after_s: &str) -> (PathBuf, std::process::Output) {
+/// Opens `scene` in the real window under xvfb on a `screen` ("WxH"), drives it to scene time
+/// `after_s` and takes a screenshot: the picture's path and the process's output (it must have
+/// succeeded). The window picks its own size and quality (auto: Low on llvmpipe).
+fn drive_screenshot(
+    dir: &Path,
+    screen: &str,
+    scene: &str,
+    after_s: &str,
+) -> (PathBuf, std::process::Output) {
     let shot = dir.join("window.png");
     let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1600x900x24"])
+        .args(["-a", "-s", &format!("-screen 0 {screen}x24")])
         .arg(env!("CARGO_BIN_EXE_tvdsim"))
         .args(["drive", scene, "--after", after_s, "--screenshot"])
         .arg(&shot)
@@ -102,43 +108,73 @@ fn drive_screenshot(dir: &Path, scene: &str, after_s: &str) -> (PathBuf, std::pr
     (shot, out)
 }
 
+/// The exit report's line and a number read after `key` in it.
+fn report_number(report: &str, key: &str) -> f64 {
+    report
+        .split_once(key)
+        .and_then(|(_, r)| {
+            r.trim_start()
+                .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .next()
+        })
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no {key:?} in {report}"))
+}
+
+/// Half the frame rate the window is built for at Low on llvmpipe at 1280x720 (15 fps): generous
+/// for a machine shared with builds, yet far above what the window drew before it had a quality
+/// setting (about 1 fps on this screen).
+const MIN_FPS_LOW_1280X720: f64 = 7.5;
+
 #[test]
-fn the_window_renders_the_pad_the_car_and_the_lever_panel() {
+fn the_window_renders_the_pad_the_car_and_the_lever_panel_at_low_quality_fast_enough() {
     if !tools_available(&["xvfb-run"]) {
         return;
     }
     let _window = one_window();
     let dir = tempfile::tempdir().unwrap();
-    let (shot, out) = drive_screenshot(dir.path(), "tests/window_scene.ron", "1.5");
-    // slow software-rendered frames (about 0.6 s here) must not slow the simulation: each frame
-    // catches up with real time (up to 2 s per frame)
+    // a 1280x720 screen: the window fits it, and picks Low quality for llvmpipe by itself
+    let (shot, out) = drive_screenshot(dir.path(), "1280x720", "tests/window_scene.ron", "10");
     let err = String::from_utf8_lossy(&out.stderr);
     let report = err
         .lines()
         .find(|l| l.starts_with("window: "))
         .unwrap_or_else(|| panic!("no frame report: {err}"));
     eprintln!("{report}");
-    let rtf: f64 = report
-        .rsplit_once("simulated x")
-        .and_then(|(_, r)| r.split_whitespace().next())
-        .and_then(|x| x.parse().ok())
-        .unwrap_or_else(|| panic!("{report}"));
+    assert!(
+        err.contains("quality low (auto: llvmpipe"),
+        "auto quality on llvmpipe is low: {err}"
+    );
+    // slow frames must not slow the simulation: each frame catches up with real time
+    let rtf = report_number(report, "simulated x");
     assert!(rtf > 0.95, "the simulation fell behind real time: {report}");
+    let mean_ms = report_number(report, "frame time mean");
+    let fps = 1000.0 / mean_ms;
+    assert!(
+        fps >= MIN_FPS_LOW_1280X720,
+        "{fps:.1} fps at Low, below the floor of {MIN_FPS_LOW_1280X720}: {report}"
+    );
     let p = Picture::load(&shot);
-    assert_eq!((p.width, p.height), (1600, 900));
-    // sky: blue across the top of the 3-D view
-    let sky = p.share((0.45, 0.75), (0.0, 0.03), |r, g, b| {
+    // fitted to the screen with a margin (it was 1600x900 whatever the screen, and clipped)
+    assert!(
+        p.width <= 1280 && p.height <= 720 && p.width >= 1100 && p.height >= 600,
+        "{}x{}",
+        p.width,
+        p.height
+    );
+    // the 3-D view is right of the lever panel (38 % of the width); the HUD is at its top right
+    // sky: blue across the top of the 3-D view, left of the HUD
+    let sky = p.share((0.40, 0.52), (0.0, 0.03), |r, g, b| {
         b > 180 && b > r + 40 && g > r
     });
-    // pad: grey asphalt at the bottom right of the view
+    // pad: grey asphalt at the bottom right of the view (at Low unlit, in the lit pad's colour)
     let pad = p.share((0.75, 1.0), (0.75, 0.95), |r, g, b| {
         r.abs_diff(g) < 12 && g.abs_diff(b) < 12 && (60..200).contains(&r)
     });
-    // the car: red paint (lit and shaded) where the chase camera (no smoothing in screenshot runs)
-    // puts the body: the camera looks at the car's drawn pose of the same frame, so the body sits
-    // at the centre of the view, its red lower half just below the middle (the camera once ran
-    // before the pose was interpolated and drew the car a frame ahead, higher up in the view)
-    let car = p.share((0.44, 0.56), (0.5, 0.62), |r, g, b| {
+    // the car: red paint at the centre of the 3-D view, where the chase camera (no smoothing in
+    // screenshot runs) puts the body, its red lower half just below the middle (the camera once
+    // ran before the pose was interpolated and drew the car a frame ahead, higher up)
+    let car = p.share((0.64, 0.74), (0.5, 0.62), |r, g, b| {
         u16::from(r) > 100 && u16::from(r) > 2 * u16::from(g.max(b))
     });
     // the lever panel on the left: egui's dark background, with the lever line (light blue) on it
@@ -168,6 +204,7 @@ fn the_window_draws_the_lane_changes_path_and_cones() {
     // t = 12 s: the car is 1 s past the entry gate (11.0 s), the swerve to the side lane ahead.
     let (shot, _) = drive_screenshot(
         dir.path(),
+        "1600x900",
         "scenes/maneuvers/double_lane_change.ron",
         "12.0",
     );
@@ -176,9 +213,9 @@ fn the_window_draws_the_lane_changes_path_and_cones() {
     }
     let p = Picture::load(&shot);
     let magenta = |r: u8, g: u8, b: u8| r > 150 && b > 150 && g < 90;
-    // The 3-D view between the lever panel and the HUD (the plots' own magenta lines are in the
-    // panel): the path runs there, from under the car to the side lane ahead.
-    let path = p.share((0.36, 0.69), (0.1, 1.0), magenta);
+    // The 3-D view right of the lever panel, below the HUD (the plots' own magenta lines are in
+    // the panel): the path runs there, from under the car to the side lane ahead.
+    let path = p.share((0.40, 1.0), (0.35, 1.0), magenta);
     eprintln!("path {path:.4}");
     assert!(path > 0.0005, "no target path drawn: {path}");
 }

@@ -27,9 +27,6 @@ const RTF_WINDOW_S: f64 = 3.0;
 const FIT_SPAN_S: f64 = 30.0;
 /// Scene seconds between two circle fits.
 const FIT_EVERY_S: f64 = 0.5;
-/// At most this many points per plotted line: about one per pixel column of the panel, so a
-/// line costs the same to tessellate however densely it was sampled.
-const MAX_PLOT_POINTS: usize = 600;
 /// The lever panel's widest default share of the window's width (the rest is the 3-D view).
 const PANEL_SHARE: f32 = 0.38;
 
@@ -41,13 +38,19 @@ pub fn plugin(app: &mut App) {
     app.add_systems(EguiPrimaryContextPass, draw_panels);
 }
 
-/// Every `n`-th of `len` items so that at most [`MAX_PLOT_POINTS`] remain.
-fn thin_step(len: usize) -> usize {
-    len.div_ceil(MAX_PLOT_POINTS).max(1)
+/// Every `n`-th of `len` items so that at most `max_points` remain (the quality's
+/// `max_plot_points`): a line costs the same to draw however densely it was sampled.
+fn thin_step(len: usize, max_points: usize) -> usize {
+    len.div_ceil(max_points.max(1)).max(1)
 }
 
-fn strip<'a>(recent: &[&Sample], name: &str, f: impl Fn(&Sample) -> f64 + 'a) -> Line<'a> {
-    let step = thin_step(recent.len());
+fn strip<'a>(
+    recent: &[&Sample],
+    max_points: usize,
+    name: &str,
+    f: impl Fn(&Sample) -> f64 + 'a,
+) -> Line<'a> {
+    let step = thin_step(recent.len(), max_points);
     Line::new(
         name.to_string(),
         PlotPoints::from_iter(recent.iter().step_by(step).map(move |s| [s.t_s, f(*s)])),
@@ -133,6 +136,7 @@ fn draw_panels(
     let car = cars.single().ok();
     let now = history.last().map_or(0.0, |s| s.t_s);
     let interval = quality.knobs().plot_interval_s;
+    let max_points = quality.knobs().max_plot_points;
     if plots
         .built_at_s
         .is_none_or(|t| now < t || now - t >= interval)
@@ -144,7 +148,7 @@ fn draw_panels(
         plots.path.clear();
         plots.path.extend(
             all.iter()
-                .step_by(thin_step(all.len()))
+                .step_by(thin_step(all.len(), max_points))
                 .chain(all.back())
                 .map(|s| [s.x_m, s.y_m]),
         );
@@ -197,7 +201,7 @@ fn draw_panels(
                 ["fl", "fr", "rl", "rr"]
                     .iter()
                     .enumerate()
-                    .map(|(k, n)| strip(recent, n, move |s| s.wheels[k].omega_radps))
+                    .map(|(k, n)| strip(recent, max_points, n, move |s| s.wheels[k].omega_radps))
                     .collect(),
             );
             ui.label("traction Fx and normal load Fz, rear (N)");
@@ -206,10 +210,10 @@ fn draw_panels(
                 "forces",
                 None,
                 vec![
-                    strip(recent, "rl Fx", |s| s.wheels[2].fx_n),
-                    strip(recent, "rr Fx", |s| s.wheels[3].fx_n),
-                    strip(recent, "rl Fz", |s| s.wheels[2].fz_n),
-                    strip(recent, "rr Fz", |s| s.wheels[3].fz_n),
+                    strip(recent, max_points, "rl Fx", |s| s.wheels[2].fx_n),
+                    strip(recent, max_points, "rr Fx", |s| s.wheels[3].fx_n),
+                    strip(recent, max_points, "rl Fz", |s| s.wheels[2].fz_n),
+                    strip(recent, max_points, "rr Fz", |s| s.wheels[3].fz_n),
                 ],
             );
             ui.label(
@@ -221,11 +225,15 @@ fn draw_panels(
                 "yaw",
                 Some([-1.0, 1.0]),
                 vec![
-                    strip(recent, "yaw rate", |s| s.yaw_rate_degps),
-                    strip(recent, "r_ref", |s| s.yaw_rate_ref_degps),
-                    strip(recent, "a_y", |s| s.lateral_accel_mps2),
-                    strip(recent, "act1 / 10", |s| s.actuators[0].torque_nm / 10.0),
-                    strip(recent, "act2 / 10", |s| s.actuators[1].torque_nm / 10.0),
+                    strip(recent, max_points, "yaw rate", |s| s.yaw_rate_degps),
+                    strip(recent, max_points, "r_ref", |s| s.yaw_rate_ref_degps),
+                    strip(recent, max_points, "a_y", |s| s.lateral_accel_mps2),
+                    strip(recent, max_points, "act1 / 10", |s| {
+                        s.actuators[0].torque_nm / 10.0
+                    }),
+                    strip(recent, max_points, "act2 / 10", |s| {
+                        s.actuators[1].torque_nm / 10.0
+                    }),
                 ],
             );
             ui.label("trajectory (m)");

@@ -18,7 +18,7 @@ use super::WindowSet;
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quality {
     /// For software renderers: no shadows, no MSAA, no tonemapping, an unlit pad, the 3-D view
-    /// at half resolution, plots at 4 Hz.
+    /// at half resolution, plots at 4 Hz with at most 200 points a line.
     Low,
     /// Shadows without MSAA, the 3-D view at three quarters resolution, plots at 10 Hz.
     Medium,
@@ -38,10 +38,17 @@ pub struct QualityKnobs {
     /// The pad (most of the view's pixels) is lit by the PBR shader; off, it is drawn unlit in
     /// its base colour, which on a flat pad under one sun looks nearly the same.
     pub lit_pad: bool,
+    /// Clustered forward lighting (the cluster grid is rebuilt every frame, on llvmpipe by
+    /// compute shaders on the CPU); the pad has one sun and no point lights, which need no
+    /// clusters, so Low and Medium go without.
+    pub light_clusters: bool,
     /// The 3-D view's pixels per window pixel, per side (1 = full resolution).
     pub render_scale: f32,
-    /// Plots are rebuilt at most this often (s); between rebuilds the cached shapes are shown.
+    /// Plots are rebuilt at most this often (s); between rebuilds the last points are shown.
     pub plot_interval_s: f64,
+    /// At most this many points per plotted line (each segment is a few triangles for the
+    /// renderer to set up; 200 over a 10 s strip is still one every 2-3 pixels of the panel).
+    pub max_plot_points: usize,
 }
 
 impl Quality {
@@ -74,24 +81,30 @@ impl Quality {
                 msaa_samples: 1,
                 tonemapping: false,
                 lit_pad: false,
+                light_clusters: false,
                 render_scale: 0.5,
                 plot_interval_s: 0.25,
+                max_plot_points: 200,
             },
             Quality::Medium => QualityKnobs {
                 shadows: true,
                 msaa_samples: 1,
                 tonemapping: true,
                 lit_pad: true,
+                light_clusters: false,
                 render_scale: 0.75,
                 plot_interval_s: 0.1,
+                max_plot_points: 400,
             },
             Quality::High => QualityKnobs {
                 shadows: true,
                 msaa_samples: 4,
                 tonemapping: true,
                 lit_pad: true,
+                light_clusters: true,
                 render_scale: 1.0,
                 plot_interval_s: 0.0,
+                max_plot_points: 600,
             },
         }
     }
@@ -163,6 +176,10 @@ impl Plugin for QualityPlugin {
             .add_systems(Update, cycle_key.in_set(WindowSet::Input));
         if self.request == QualityRequest::Auto {
             app.add_systems(PreStartup, choose_from_adapter);
+        } else {
+            app.add_systems(PreStartup, |q: Res<Quality>, r: Res<QualityReason>| {
+                info!("quality {} ({})", q.label(), r.0);
+            });
         }
     }
 }
@@ -177,6 +194,7 @@ fn choose_from_adapter(
         *quality = q;
         reason.0 = why;
     }
+    info!("quality {} ({})", quality.label(), reason.0);
 }
 
 /// G cycles the quality.
@@ -246,8 +264,10 @@ mod tests {
             assert!(lo.render_scale <= hi.render_scale);
             assert!(lo.msaa_samples <= hi.msaa_samples);
             assert!(lo.plot_interval_s >= hi.plot_interval_s);
+            assert!(lo.max_plot_points <= hi.max_plot_points);
             assert!(!lo.shadows || hi.shadows);
             assert!(!lo.lit_pad || hi.lit_pad);
+            assert!(!lo.light_clusters || hi.light_clusters);
         }
     }
 }
