@@ -5,7 +5,6 @@ use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
-use bevy::light::cluster::ClusterConfig;
 
 use super::WindowSet;
 use super::quality::Quality;
@@ -77,7 +76,6 @@ fn spawn_camera(mut commands: Commands, view: Res<super::view::View3d>, quality:
         super::view::target(&view),
         msaa(knobs.msaa_samples),
         tonemapping(knobs.tonemapping),
-        clusters(knobs.light_clusters),
         Transform::from_xyz(-10.0, 4.0, 0.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
 }
@@ -88,14 +86,6 @@ fn msaa(samples: u32) -> Msaa {
         2 => Msaa::Sample2,
         4 => Msaa::Sample4,
         _ => Msaa::Sample8,
-    }
-}
-
-fn clusters(on: bool) -> ClusterConfig {
-    if on {
-        ClusterConfig::default()
-    } else {
-        ClusterConfig::None
     }
 }
 
@@ -110,23 +100,14 @@ fn tonemapping(on: bool) -> (Tonemapping, DebandDither) {
 /// A quality change reaches the 3-D camera.
 fn apply_quality(
     quality: Res<Quality>,
-    mut cams: Query<
-        (
-            &mut Msaa,
-            &mut Tonemapping,
-            &mut DebandDither,
-            &mut ClusterConfig,
-        ),
-        With<Camera3d>,
-    >,
+    mut cams: Query<(&mut Msaa, &mut Tonemapping, &mut DebandDither), With<Camera3d>>,
 ) {
     if !quality.is_changed() {
         return;
     }
     let knobs = quality.knobs();
-    for (mut m, mut t, mut d, mut c) in &mut cams {
+    for (mut m, mut t, mut d) in &mut cams {
         *m = msaa(knobs.msaa_samples);
-        *c = clusters(knobs.light_clusters);
         (*t, *d) = tonemapping(knobs.tonemapping);
     }
 }

@@ -38,10 +38,6 @@ pub struct QualityKnobs {
     /// The pad (most of the view's pixels) is lit by the PBR shader; off, it is drawn unlit in
     /// its base colour, which on a flat pad under one sun looks nearly the same.
     pub lit_pad: bool,
-    /// Clustered forward lighting (the cluster grid is rebuilt every frame, on llvmpipe by
-    /// compute shaders on the CPU); the pad has one sun and no point lights, which need no
-    /// clusters, so Low and Medium go without.
-    pub light_clusters: bool,
     /// The 3-D view's pixels per window pixel, per side (1 = full resolution).
     pub render_scale: f32,
     /// Plots are rebuilt at most this often (s); between rebuilds the last points are shown.
@@ -81,7 +77,6 @@ impl Quality {
                 msaa_samples: 1,
                 tonemapping: false,
                 lit_pad: false,
-                light_clusters: false,
                 render_scale: 0.5,
                 plot_interval_s: 0.25,
                 max_plot_points: 200,
@@ -91,7 +86,6 @@ impl Quality {
                 msaa_samples: 1,
                 tonemapping: true,
                 lit_pad: true,
-                light_clusters: false,
                 render_scale: 0.75,
                 plot_interval_s: 0.1,
                 max_plot_points: 400,
@@ -101,7 +95,6 @@ impl Quality {
                 msaa_samples: 4,
                 tonemapping: true,
                 lit_pad: true,
-                light_clusters: true,
                 render_scale: 1.0,
                 plot_interval_s: 0.0,
                 max_plot_points: 600,
@@ -267,7 +260,6 @@ mod tests {
             assert!(lo.max_plot_points <= hi.max_plot_points);
             assert!(!lo.shadows || hi.shadows);
             assert!(!lo.lit_pad || hi.lit_pad);
-            assert!(!lo.light_clusters || hi.light_clusters);
         }
     }
 }
