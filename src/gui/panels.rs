@@ -53,7 +53,7 @@ fn strip<'a>(
     let step = thin_step(recent.len(), max_points);
     Line::new(
         name.to_string(),
-        PlotPoints::from_iter(recent.iter().step_by(step).map(move |s| [s.t_s, f(*s)])),
+        PlotPoints::from_iter(recent.iter().step_by(step).map(move |s| [s.t_s, f(s)])),
     )
 }
 
