@@ -80,7 +80,7 @@ impl std::str::FromStr for WindowSize {
 
 /// The fitted window for a monitor of `monitor_px` physical pixels at `scale` physical pixels per
 /// logical one: the design size, or less so that it leaves the margin, never below
-/// [`MIN_SIZE`] (physical pixels).
+/// `MIN_SIZE` (640x360 physical pixels).
 pub fn fit_to_monitor(monitor_px: UVec2, scale: f64) -> UVec2 {
     let scale = if scale.is_finite() && scale > 0.0 {
         scale as f32
