@@ -77,22 +77,254 @@ fn diff_nodes(d: &Driveline) -> Vec<Node> {
     .collect()
 }
 
-/// Draws one lever in `rect`; speeds share the vertical scale `(lo, hi)`.
-fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f64, hi: f64) {
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 4.0, Color32::from_gray(28));
-    painter.text(
+/// Font of the member names under a lever.
+fn name_font() -> FontId {
+    FontId::proportional(12.0)
+}
+
+/// Font of the live speed beside each member's dot.
+fn number_font() -> FontId {
+    FontId::monospace(11.0)
+}
+
+/// Font of a lever's title.
+fn title_font() -> FontId {
+    FontId::proportional(13.0)
+}
+
+/// A member's name as printed under its lever line.
+fn name_text(n: &Node) -> String {
+    if n.role.is_empty() {
+        n.name.clone()
+    } else {
+        format!("{} {}", n.name, n.role)
+    }
+}
+
+/// A member's live speed as printed beside its dot (rad/s).
+fn number_text(n: &Node) -> String {
+    format!("{:.1}", n.speed)
+}
+
+/// Space kept between two labels, and between a label and the panel's edge (px).
+const LABEL_GAP_PX: f32 = 2.0;
+/// Radius of a member's dot (px); numbers keep clear of every dot.
+const DOT_RADIUS_PX: f32 = 6.0;
+/// Distance from a dot's centre to the corner of its number in the preferred places (px).
+const NUMBER_OFFSET_PX: f32 = 8.0;
+/// Horizontal margin between the panel's edge and the outermost members (px).
+const SIDE_MARGIN_PX: f32 = 28.0;
+
+/// Where everything of one lever goes inside its panel rect: computed before anything is
+/// painted, from the text extents egui's fonts give, so that no label prints over another and
+/// none leaves the panel.
+#[derive(Debug, Clone)]
+struct LeverLayout {
+    /// The plotting area: node positions and speeds map onto it.
+    inner: Rect,
+    /// The title's box.
+    title: Rect,
+    /// Each node's dot centre, in node order.
+    dots: Vec<Pos2>,
+    /// Each node's name box, in node order (rows below the lever; see [`place_names`]).
+    names: Vec<Rect>,
+    /// Each node's speed-number box, in node order (see [`place_numbers`]).
+    numbers: Vec<Rect>,
+}
+
+impl LeverLayout {
+    /// Every text box: the title, the names and the numbers.
+    #[cfg(test)]
+    fn text_boxes(&self) -> impl Iterator<Item = Rect> + '_ {
+        std::iter::once(self.title)
+            .chain(self.names.iter().copied())
+            .chain(self.numbers.iter().copied())
+    }
+}
+
+/// Whether two boxes overlap, with [`LABEL_GAP_PX`] kept between them.
+fn collides(a: Rect, b: Rect) -> bool {
+    a.expand(LABEL_GAP_PX / 2.0).intersects(b.expand(LABEL_GAP_PX / 2.0))
+}
+
+/// `r` moved (not resized) so it lies inside `area` where it fits; a box wider or taller than
+/// `area` is put at its left or top edge.
+fn clamp_into(r: Rect, area: Rect) -> Rect {
+    let dx = if r.left() < area.left() {
+        area.left() - r.left()
+    } else if r.right() > area.right() {
+        (area.right() - r.right()).max(area.left() - r.left())
+    } else {
+        0.0
+    };
+    let dy = if r.top() < area.top() {
+        area.top() - r.top()
+    } else if r.bottom() > area.bottom() {
+        (area.bottom() - r.bottom()).max(area.top() - r.top())
+    } else {
+        0.0
+    };
+    r.translate(Vec2::new(dx, dy))
+}
+
+/// Greedy row placement of the names under a lever: in order of position, each name is centred
+/// on its member's x (moved inside `area` at the edges) in the first row, counted from the top of
+/// `area`, where it meets no name already placed. Members close on the lever's axis thus stagger
+/// into rows; a leader line ties each name to its member. Returns the boxes in `xs`' order and
+/// the number of rows used.
+fn place_names(xs: &[f32], sizes: &[Vec2], area: Rect) -> (Vec<Rect>, usize) {
+    let row_h = sizes.iter().map(|s| s.y).fold(0.0, f32::max) + LABEL_GAP_PX;
+    let mut order: Vec<usize> = (0..xs.len()).collect();
+    order.sort_by(|&a, &b| xs[a].total_cmp(&xs[b]));
+    let mut placed: Vec<Option<Rect>> = vec![None; xs.len()];
+    let mut rows = 0;
+    for &i in &order {
+        let mut row = 0;
+        let rect = loop {
+            let top = area.top() + row as f32 * row_h;
+            let want = Rect::from_center_size(
+                Pos2::new(xs[i], top + sizes[i].y / 2.0),
+                sizes[i],
+            );
+            // inside the panel horizontally; the rows go down from `area`'s top
+            let row_area = Rect::from_min_max(
+                Pos2::new(area.left(), top),
+                Pos2::new(area.right(), top + sizes[i].y),
+            );
+            let r = clamp_into(want, row_area);
+            if !placed.iter().flatten().any(|p| collides(*p, r)) || row > xs.len() {
+                break r;
+            }
+            row += 1;
+        };
+        rows = rows.max(row + 1);
+        placed[i] = Some(rect);
+    }
+    (placed.into_iter().flatten().collect(), rows)
+}
+
+/// Greedy placement of the speed numbers beside their dots: in order of position, each number
+/// takes the first of these places that stays inside `area` and meets no dot and no number
+/// already placed: above right of its dot (the place a reader looks first), above left, below
+/// right, below left, then the same columns stepped up and down a line at a time. A number that
+/// ends up away from its dot gets a leader line. Returns the boxes in `dots`' order.
+fn place_numbers(dots: &[Pos2], sizes: &[Vec2], area: Rect) -> Vec<Rect> {
+    let dot_box = |p: Pos2| Rect::from_center_size(p, Vec2::splat(2.0 * DOT_RADIUS_PX));
+    let mut order: Vec<usize> = (0..dots.len()).collect();
+    order.sort_by(|&a, &b| dots[a].x.total_cmp(&dots[b].x));
+    let mut placed: Vec<Option<Rect>> = vec![None; dots.len()];
+    for &i in &order {
+        let (p, s) = (dots[i], sizes[i]);
+        let o = NUMBER_OFFSET_PX;
+        let corners = [
+            Rect::from_min_size(Pos2::new(p.x + o, p.y - o - s.y), s),
+            Rect::from_min_size(Pos2::new(p.x - o - s.x, p.y - o - s.y), s),
+            Rect::from_min_size(Pos2::new(p.x + o, p.y + o), s),
+            Rect::from_min_size(Pos2::new(p.x - o - s.x, p.y + o), s),
+        ];
+        let steps = (area.height() / (s.y + LABEL_GAP_PX)).ceil() as i32;
+        let stepped = (1..=steps).flat_map(|k| {
+            let dy = k as f32 * (s.y + LABEL_GAP_PX);
+            [corners[0], corners[1]]
+                .into_iter()
+                .flat_map(move |c| [c.translate(Vec2::new(0.0, -dy)), c.translate(Vec2::new(0.0, dy))])
+        });
+        let free = |r: &Rect| {
+            area.contains_rect(*r)
+                && !dots.iter().any(|&d| collides(dot_box(d), *r))
+                && !placed.iter().flatten().any(|q| collides(*q, *r))
+        };
+        let rect = corners
+            .into_iter()
+            .chain(stepped)
+            .map(|r| clamp_into(r, area))
+            .find(free)
+            .unwrap_or_else(|| clamp_into(corners[0], area));
+        placed[i] = Some(rect);
+    }
+    placed.into_iter().flatten().collect()
+}
+
+/// Lays out one lever in `rect`; speeds share the vertical scale `(lo, hi)`. `measure` gives a
+/// text's size in a font (egui's fonts in the window, the same in the tests).
+fn layout_lever(
+    rect: Rect,
+    title: &str,
+    nodes: &[Node],
+    (lo, hi): (f64, f64),
+    measure: &mut impl FnMut(&str, FontId) -> Vec2,
+) -> LeverLayout {
+    let edge = rect.shrink(LABEL_GAP_PX);
+    let title = Rect::from_min_size(
         rect.left_top() + Vec2::new(6.0, 4.0),
-        Align2::LEFT_TOP,
-        title,
-        FontId::proportional(13.0),
-        Color32::WHITE,
+        measure(title, title_font()),
     );
+    let name_sizes: Vec<Vec2> = nodes.iter().map(|n| measure(&name_text(n), name_font())).collect();
+    let number_sizes: Vec<Vec2> = nodes
+        .iter()
+        .map(|n| measure(&number_text(n), number_font()))
+        .collect();
+    let number_h = number_sizes.iter().map(|s| s.y).fold(0.0, f32::max);
     let (x0, x1) = nodes
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), n| (a.min(n.x), b.max(n.x)));
-    let inner = rect.shrink2(Vec2::new(28.0, 34.0));
-    let px = |x: f64| inner.left() + ((x - x0) / (x1 - x0).max(1e-9)) as f32 * inner.width();
+    let (left, right) = (rect.left() + SIDE_MARGIN_PX, rect.right() - SIDE_MARGIN_PX);
+    let xs: Vec<f32> = nodes
+        .iter()
+        .map(|n| left + ((n.x - x0) / (x1 - x0).max(1e-9)) as f32 * (right - left))
+        .collect();
+    // the names' rows first: how many there are sets how low the lever may go
+    let probe = Rect::from_min_max(Pos2::new(edge.left(), 0.0), Pos2::new(edge.right(), 0.0));
+    let (_, rows) = place_names(&xs, &name_sizes, probe);
+    let row_h = name_sizes.iter().map(|s| s.y).fold(0.0, f32::max) + LABEL_GAP_PX;
+    let names_top = edge.bottom() - rows as f32 * row_h;
+    let inner = Rect::from_min_max(
+        Pos2::new(left, title.bottom() + number_h + NUMBER_OFFSET_PX + LABEL_GAP_PX),
+        Pos2::new(right, names_top - 4.0),
+    );
+    let (names, _) = place_names(
+        &xs,
+        &name_sizes,
+        Rect::from_min_max(Pos2::new(edge.left(), names_top), edge.max),
+    );
+    let py = |w: f64| inner.bottom() - ((w - lo) / (hi - lo).max(1e-9)) as f32 * inner.height();
+    let dots: Vec<Pos2> = nodes
+        .iter()
+        .zip(&xs)
+        .map(|(n, &x)| Pos2::new(x, py(n.speed)))
+        .collect();
+    let number_area = Rect::from_min_max(
+        Pos2::new(edge.left(), title.bottom() + LABEL_GAP_PX),
+        Pos2::new(edge.right(), names_top - LABEL_GAP_PX),
+    );
+    let numbers = place_numbers(&dots, &number_sizes, number_area);
+    LeverLayout {
+        inner,
+        title,
+        dots,
+        names,
+        numbers,
+    }
+}
+
+/// Draws one lever in `rect` as [`layout_lever`] places it.
+fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f64, hi: f64) {
+    let painter = ui.painter_at(rect);
+    let mut measure = |text: &str, font: FontId| {
+        painter
+            .layout_no_wrap(text.to_string(), font, Color32::WHITE)
+            .size()
+    };
+    let layout = layout_lever(rect, title, nodes, (lo, hi), &mut measure);
+    let inner = layout.inner;
+    painter.rect_filled(rect, 4.0, Color32::from_gray(28));
+    painter.text(
+        layout.title.min,
+        Align2::LEFT_TOP,
+        title,
+        title_font(),
+        Color32::WHITE,
+    );
     let py = |w: f64| inner.bottom() - ((w - lo) / (hi - lo).max(1e-9)) as f32 * inner.height();
     // zero-speed axis and the lever line through the outermost nodes (all nodes lie on it)
     painter.line_segment(
@@ -103,27 +335,25 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
         Stroke::new(1.0, Color32::from_gray(80)),
     );
     let (first, last) = (
-        nodes.iter().min_by(|a, b| a.x.total_cmp(&b.x)),
-        nodes.iter().max_by(|a, b| a.x.total_cmp(&b.x)),
+        (0..nodes.len()).min_by(|&a, &b| nodes[a].x.total_cmp(&nodes[b].x)),
+        (0..nodes.len()).max_by(|&a, &b| nodes[a].x.total_cmp(&nodes[b].x)),
     );
     if let (Some(a), Some(b)) = (first, last) {
         painter.line_segment(
-            [
-                Pos2::new(px(a.x), py(a.speed)),
-                Pos2::new(px(b.x), py(b.speed)),
-            ],
+            [layout.dots[a], layout.dots[b]],
             Stroke::new(3.0, Color32::from_rgb(90, 170, 255)),
         );
     }
     let hover = ui.input(|i| i.pointer.hover_pos());
-    for n in nodes {
-        let p = Pos2::new(px(n.x), py(n.speed));
+    let leader = Stroke::new(1.0, Color32::from_gray(110));
+    for (k, n) in nodes.iter().enumerate() {
+        let p = layout.dots[k];
         painter.line_segment(
             [Pos2::new(p.x, inner.top()), Pos2::new(p.x, inner.bottom())],
             Stroke::new(1.0, Color32::from_gray(55)),
         );
         let colour = n.actuator.map_or(Color32::WHITE, |(s, _)| state_colour(s));
-        painter.circle_filled(p, 6.0, colour);
+        painter.circle_filled(p, DOT_RADIUS_PX, colour);
         if let Some((_, torque)) = n.actuator
             && torque.abs() > 0.5
         {
@@ -131,18 +361,36 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
             let len = (torque.abs() / 4.0).min(60.0) as f32 * -(n.speed.signum() as f32);
             painter.arrow(p, Vec2::new(0.0, -len), Stroke::new(2.0, colour));
         }
+        // a name moved off its member (a lower row, or pushed in from the edge) hangs from the
+        // member's line by a leader
+        let name = layout.names[k];
+        if name.top() > inner.bottom() + 6.0 || (name.center().x - p.x).abs() > name.width() / 2.0
+        {
+            painter.line_segment(
+                [Pos2::new(p.x, inner.bottom()), name.center_top()],
+                leader,
+            );
+        }
         painter.text(
-            Pos2::new(p.x, inner.bottom() + 4.0),
-            Align2::CENTER_TOP,
-            format!("{} {}", n.name, n.role),
-            FontId::proportional(12.0),
+            name.min,
+            Align2::LEFT_TOP,
+            name_text(n),
+            name_font(),
             Color32::LIGHT_GRAY,
         );
+        let number = layout.numbers[k];
+        let near = number.distance_to_pos(p) <= NUMBER_OFFSET_PX * 1.5;
+        if !near {
+            painter.line_segment(
+                [p, clamp_into(Rect::from_center_size(p, Vec2::ZERO), number).min],
+                leader,
+            );
+        }
         painter.text(
-            p + Vec2::new(8.0, -8.0),
-            Align2::LEFT_BOTTOM,
-            format!("{:.1}", n.speed),
-            FontId::monospace(11.0),
+            number.min,
+            Align2::LEFT_TOP,
+            number_text(n),
+            number_font(),
             Color32::WHITE,
         );
         if hover.is_some_and(|h| h.distance(p) < 10.0) {
@@ -224,69 +472,79 @@ fn spc_lever(d: &Driveline) -> Vec<Node> {
     ]
 }
 
+/// The levers drawn for `d`, each with its title: the driveline's own lever(s) (Ravigneaux,
+/// the STC-TVD's two planetary sets, or the SPC-TVD's clutch drums), then the differential's.
+fn levers_of(d: &Driveline) -> Vec<(String, Vec<Node>)> {
+    let mut levers = match &d.spec {
+        DrivelineSpec::RavTvd(p) => d
+            .rav_config
+            .as_ref()
+            .map(|cfg| {
+                vec![(
+                    format!("Ravigneaux lever, configuration {}", cfg.no),
+                    rav_nodes(d, cfg, &p.ratios),
+                )]
+            })
+            .unwrap_or_default(),
+        DrivelineSpec::StcTvd(_) => stc_levers(d),
+        DrivelineSpec::SpcTvd(_) => vec![("clutch drums, ratio axis".to_string(), spc_lever(d))],
+        _ => Vec::new(),
+    };
+    let title = if levers.is_empty() {
+        format!("{} differential lever", d.kind())
+    } else {
+        "differential".to_string()
+    };
+    levers.push((title, diff_nodes(d)));
+    levers
+}
+
+/// The speed range `(lo, hi)` every lever of the panel shares (rad/s): all members' speeds and
+/// zero, with a tenth of the span added at both ends.
+fn shared_range(levers: &[(String, Vec<Node>)]) -> (f64, f64) {
+    let (lo, hi) = levers
+        .iter()
+        .flat_map(|(_, nodes)| nodes)
+        .fold((0.0f64, 1.0f64), |(a, b), n| (a.min(n.speed), b.max(n.speed)));
+    let pad = 0.1 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Height of the lever panel (px).
+const PANEL_HEIGHT_PX: f32 = 240.0;
+
+/// The rects of `count` levers in `rect`: the driveline's own levers share the left two thirds,
+/// the differential (the last) takes the rest; a lone differential lever takes it all.
+fn lever_rects(rect: Rect, count: usize) -> Vec<Rect> {
+    if count <= 1 {
+        return vec![rect];
+    }
+    let split = rect.left() + rect.width() * 0.66;
+    let each = (split - rect.left()) / (count - 1) as f32;
+    (0..count - 1)
+        .map(|k| {
+            let left = rect.left() + k as f32 * each;
+            Rect::from_min_max(
+                Pos2::new(left, rect.top()),
+                Pos2::new(left + each - 4.0, rect.bottom()),
+            )
+        })
+        .chain(std::iter::once(Rect::from_min_max(
+            Pos2::new(split + 4.0, rect.top()),
+            rect.max,
+        )))
+        .collect()
+}
+
 /// The lever panel for any driveline: the Ravigneaux lever (Rav-TVD), the planetary levers
 /// (STC-TVD) or the clutch-drum lever (SPC-TVD), beside the differential lever.
 pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
-    let rav = match &d.spec {
-        DrivelineSpec::RavTvd(p) => d.rav_config.as_ref().map(|cfg| {
-            vec![(
-                format!("Ravigneaux lever, configuration {}", cfg.no),
-                rav_nodes(d, cfg, &p.ratios),
-            )]
-        }),
-        DrivelineSpec::StcTvd(_) => Some(stc_levers(d)),
-        DrivelineSpec::SpcTvd(_) => {
-            Some(vec![("clutch drums, ratio axis".to_string(), spc_lever(d))])
-        }
-        _ => None,
-    };
-    let diff = diff_nodes(d);
-    let all = diff
-        .iter()
-        .chain(rav.iter().flatten().flat_map(|(_, nodes)| nodes.iter()));
-    let (mut lo, mut hi) = all.fold((0.0f64, 1.0f64), |(a, b), n| {
-        (a.min(n.speed), b.max(n.speed))
-    });
-    let pad = 0.1 * (hi - lo);
-    lo -= pad;
-    hi += pad;
+    let levers = levers_of(d);
+    let (lo, hi) = shared_range(&levers);
     let width = ui.available_width();
-    let (rect, _) = ui.allocate_exact_size(Vec2::new(width, 240.0), Sense::hover());
-    match rav {
-        Some(levers) => {
-            let split = rect.left() + rect.width() * 0.66;
-            let each = (split - rect.left()) / levers.len() as f32;
-            for (k, (title, nodes)) in levers.iter().enumerate() {
-                let left = rect.left() + k as f32 * each;
-                draw_lever(
-                    ui,
-                    Rect::from_min_max(
-                        Pos2::new(left, rect.top()),
-                        Pos2::new(left + each - 4.0, rect.bottom()),
-                    ),
-                    title,
-                    nodes,
-                    lo,
-                    hi,
-                );
-            }
-            draw_lever(
-                ui,
-                Rect::from_min_max(Pos2::new(split + 4.0, rect.top()), rect.max),
-                "differential",
-                &diff,
-                lo,
-                hi,
-            );
-        }
-        None => draw_lever(
-            ui,
-            rect,
-            &format!("{} differential lever", d.kind()),
-            &diff,
-            lo,
-            hi,
-        ),
+    let (rect, _) = ui.allocate_exact_size(Vec2::new(width, PANEL_HEIGHT_PX), Sense::hover());
+    for ((title, nodes), r) in levers.iter().zip(lever_rects(rect, levers.len())) {
+        draw_lever(ui, r, title, nodes, lo, hi);
     }
     // the other TVDs: each actuator's state, torque and relative speed
     for (a, act) in d.actuators.iter().enumerate() {
@@ -303,5 +561,110 @@ pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
                 ),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::driveline::{DrivelineKind, RavTvdParams, PAPER_WHEEL_INERTIA_KGM2};
+
+    /// Every driveline the panel draws: SA, OD, SPC-TVD, STC-TVD and the Rav-TVD in each of the
+    /// paper's twelve configurations.
+    fn every_driveline() -> Vec<Driveline> {
+        let mut specs: Vec<DrivelineSpec> = DrivelineKind::ALL
+            .iter()
+            .map(|&k| DrivelineSpec::default_for(k))
+            .collect();
+        specs.extend((1..=RavConfig::COUNT).map(|config| {
+            DrivelineSpec::RavTvd(RavTvdParams {
+                config,
+                ..RavTvdParams::default()
+            })
+        }));
+        specs
+            .iter()
+            .map(|s| s.build(PAPER_WHEEL_INERTIA_KGM2).expect("default drivelines build"))
+            .collect()
+    }
+
+    /// The states the panel shows: standing (every member at zero: the numbers all on one
+    /// line), rolling straight at 55 rad/s (60 km/h: every member of a Ravigneaux set at one
+    /// speed), and a turn (the wheels 6 % apart, the other members where rolling put them).
+    fn states(d: &Driveline) -> Vec<Driveline> {
+        let mut standing = d.clone();
+        standing.set_rolling_speed(0.0);
+        let mut rolling = d.clone();
+        rolling.set_rolling_speed(55.0);
+        let mut turning = rolling.clone();
+        for (shaft, factor) in [("w1", 0.97), ("w2", 1.03)] {
+            if let Some(s) = turning.network.shaft_by_name(shaft) {
+                turning.speeds_radps[s.0] *= factor;
+            }
+        }
+        vec![standing, rolling, turning]
+    }
+
+    /// egui's own fonts, as the window has them (the default font set, 1 pixel per point).
+    fn measure_with_egui() -> impl FnMut(&str, FontId) -> Vec2 {
+        let ctx = egui::Context::default();
+        let _ = ctx.run_ui(egui::RawInput::default(), |_| {});
+        move |text: &str, font: FontId| {
+            ctx.fonts_mut(|f| f.layout_no_wrap(text.to_string(), font, Color32::WHITE).size())
+        }
+    }
+
+    /// The lever panel at 1280x720: the left panel's default 560 px less its margins (545 px),
+    /// and narrower (420 px) should the window give it less.
+    const PANEL_WIDTHS_PX: [f32; 2] = [545.0, 420.0];
+
+    #[test]
+    fn no_lever_label_overlaps_another_or_leaves_its_panel_for_any_driveline() {
+        let mut measure = measure_with_egui();
+        let mut checked = 0;
+        for d in every_driveline() {
+            for state in states(&d) {
+                let levers = levers_of(&state);
+                let range = shared_range(&levers);
+                for width in PANEL_WIDTHS_PX {
+                    let panel = Rect::from_min_size(Pos2::ZERO, Vec2::new(width, PANEL_HEIGHT_PX));
+                    for ((title, nodes), rect) in levers.iter().zip(lever_rects(panel, levers.len()))
+                    {
+                        let layout = layout_lever(rect, title, nodes, range, &mut measure);
+                        let boxes: Vec<Rect> = layout.text_boxes().collect();
+                        let texts: Vec<String> = std::iter::once(title.clone())
+                            .chain(nodes.iter().map(name_text))
+                            .chain(nodes.iter().map(number_text))
+                            .collect();
+                        let what = format!("{} lever '{title}' at {width} px", d.kind());
+                        for (i, a) in boxes.iter().enumerate() {
+                            assert!(
+                                rect.contains_rect(*a),
+                                "{what}: '{}' at {a:?} leaves the panel {rect:?}",
+                                texts[i]
+                            );
+                            for (j, b) in boxes.iter().enumerate().skip(i + 1) {
+                                assert!(
+                                    !a.intersects(*b),
+                                    "{what}: '{}' at {a:?} overlaps '{}' at {b:?}",
+                                    texts[i],
+                                    texts[j]
+                                );
+                            }
+                        }
+                        // the lever itself keeps a usable height between the numbers and names
+                        assert!(layout.inner.height() > 60.0, "{what}: {:?}", layout.inner);
+                        for p in &layout.dots {
+                            assert!(layout.inner.expand(0.5).contains(*p), "{what}: dot {p:?}");
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        // 18 drivelines (SA and OD one lever, SPC and the 13 Rav-TVDs, the default among them,
+        // two, STC three), 3 states,
+        // 2 widths
+        assert_eq!(checked, (2 + 2 + 3 + 13 * 2) * 3 * 2);
     }
 }
