@@ -21,6 +21,7 @@ mod recording;
 mod screenshot;
 mod stepping;
 mod surface;
+mod tire_marks;
 mod vehicle_visual;
 
 pub use playback::Playback;
@@ -105,6 +106,7 @@ impl Plugin for GuiPlugin {
                 panels::plugin,
                 screenshot::plugin,
                 stepping::plugin,
+                tire_marks::plugin,
             ));
         match &self.mode {
             WindowMode::Replay(playback) => {

@@ -1,11 +1,14 @@
-//! The car as drawn: body, four wheels that steer, spin and follow the suspension, an indicator per
-//! actuator (grey open, orange slipping, red stuck), and tire-force arrows (toggle with F).
+//! The car as drawn: a saloon body (a procedural low-poly mesh from the car's dimensions, see
+//! `body`), four wheels with rims and a spin mark that steer, spin and follow the suspension, an
+//! indicator per actuator (grey open, orange slipping, red stuck), and tire-force arrows (toggle
+//! with F).
 
 use bevy::prelude::*;
 
+mod body;
+
 use super::{WindowSet, palette};
 use crate::driveline::SlipState;
-use crate::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS};
 use crate::vehicle::{Car, iso_to_bevy};
 
 #[derive(Component)]
@@ -62,29 +65,17 @@ fn dress_car(
             commands.entity(w).despawn();
         }
         *poses = TickPoses::default();
-        let body = meshes.add(Cuboid::from_size(BODY_HALF_EXTENTS * 2.0));
+        let body = meshes.add(body::body_mesh(&body::BodyDims::of(&car.params)));
+        // white: the body's colours are its vertices' (paint, glass, underside)
         let paint = materials.add(StandardMaterial {
-            base_color: Color::srgb(0.75, 0.08, 0.1),
-            metallic: 0.3,
-            perceptual_roughness: 0.4,
+            base_color: Color::WHITE,
+            perceptual_roughness: 0.5,
             ..default()
         });
-        let glass = materials.add(Color::srgb(0.15, 0.2, 0.3));
         commands
             .spawn((CarVisualRoot, Transform::default(), Visibility::default()))
             .with_children(|c| {
-                c.spawn((
-                    Mesh3d(body.clone()),
-                    MeshMaterial3d(paint),
-                    Transform::from_translation(BODY_CENTRE_FROM_CG)
-                        .with_scale(Vec3::new(1.0, 0.55, 1.0)),
-                ));
-                c.spawn((
-                    Mesh3d(body),
-                    MeshMaterial3d(glass),
-                    Transform::from_translation(BODY_CENTRE_FROM_CG + Vec3::new(-0.3, 0.45, 0.0))
-                        .with_scale(Vec3::new(0.5, 0.4, 0.92)),
-                ));
+                c.spawn((Mesh3d(body), MeshMaterial3d(paint)));
                 let lamp = meshes.add(Cuboid::from_length(0.22));
                 for a in 0..car.driveline.actuators.len() {
                     let rear = car.corners[2].hardpoint_m;
@@ -99,24 +90,95 @@ fn dress_car(
                     ));
                 }
             });
-        let r = car.params.wheel_radius_m as f32;
-        let tire = meshes.add(Cylinder::new(r, 0.21));
-        let rubber = materials.add(StandardMaterial {
-            base_color: Color::srgb(0.05, 0.05, 0.05),
-            perceptual_roughness: 0.9,
-            ..default()
-        });
-        let rim = meshes.add(Cuboid::new(r * 1.4, 0.22, 0.08));
-        let steel = materials.add(Color::srgb(0.8, 0.8, 0.85));
+        let wheel = WheelParts::new(
+            car.params.wheel_radius_m as f32,
+            car.tire.coefficients.width_m.unwrap_or(DEFAULT_TIRE_WIDTH_M) as f32,
+            &mut meshes,
+            &mut materials,
+        );
         for k in 0..4 {
+            // corners fl, fr, rl, rr: the right wheels' outer face is toward +z (the wheel's
+            // local +y before the axle turn), the left wheels' toward -z
+            let outward = if k % 2 == 1 { 1.0 } else { -1.0 };
             commands
                 .spawn((WheelVisual(k), Transform::default(), Visibility::default()))
-                .with_children(|w| {
-                    w.spawn((Mesh3d(tire.clone()), MeshMaterial3d(rubber.clone())));
-                    // a spoke, so the spin is visible
-                    w.spawn((Mesh3d(rim.clone()), MeshMaterial3d(steel.clone())));
-                });
+                .with_children(|w| wheel.spawn(w, outward));
         }
+    }
+}
+
+/// Tire width drawn when the tire file gives none (m): a 205-section passenger tire, the size of
+/// the built-in MF 5.2 set (Pacejka's 205/60R15).
+pub(super) const DEFAULT_TIRE_WIDTH_M: f64 = 0.205;
+
+/// The meshes and materials of one wheel, shared by all four: a dark tire, a light rim disc on
+/// its outer face with a hub, and one contrasting spoke that turns with the wheel's spin angle
+/// (so spin shows at any speed the eye can follow, and a locked or spinning wheel stands out).
+struct WheelParts {
+    tire: Handle<Mesh>,
+    rim: Handle<Mesh>,
+    hub: Handle<Mesh>,
+    spoke: Handle<Mesh>,
+    rubber: Handle<StandardMaterial>,
+    steel: Handle<StandardMaterial>,
+    mark: Handle<StandardMaterial>,
+    half_width: f32,
+    radius: f32,
+}
+
+impl WheelParts {
+    fn new(
+        radius: f32,
+        width: f32,
+        meshes: &mut Assets<Mesh>,
+        materials: &mut Assets<StandardMaterial>,
+    ) -> Self {
+        // 16 sides: round enough at the size the chase camera draws a wheel, a quarter of the
+        // default's vertices
+        let tire = meshes.add(Cylinder::new(radius, width).mesh().resolution(16));
+        let rim = meshes.add(Cylinder::new(radius * 0.68, 0.01).mesh().resolution(16));
+        let hub = meshes.add(Cylinder::new(radius * 0.18, 0.03).mesh().resolution(8));
+        let spoke = meshes.add(Cuboid::new(radius * 0.12, 0.02, radius * 0.62));
+        let unlit = |colour: Color| StandardMaterial {
+            base_color: colour,
+            perceptual_roughness: 0.8,
+            ..default()
+        };
+        Self {
+            tire,
+            rim,
+            hub,
+            spoke,
+            rubber: materials.add(unlit(Color::srgb(0.05, 0.05, 0.05))),
+            steel: materials.add(unlit(Color::srgb(0.72, 0.74, 0.78))),
+            mark: materials.add(unlit(Color::srgb(1.0, 0.78, 0.05))),
+            half_width: width / 2.0,
+            radius,
+        }
+    }
+
+    /// The wheel's parts under its pose entity (local y is the axle, `outward` its outer side).
+    fn spawn(&self, w: &mut ChildSpawnerCommands, outward: f32) {
+        let face = |depth: f32| Transform::from_translation(Vec3::Y * outward * (self.half_width + depth));
+        w.spawn((Mesh3d(self.tire.clone()), MeshMaterial3d(self.rubber.clone())));
+        w.spawn((
+            Mesh3d(self.rim.clone()),
+            MeshMaterial3d(self.steel.clone()),
+            face(0.005),
+        ));
+        w.spawn((
+            Mesh3d(self.hub.clone()),
+            MeshMaterial3d(self.rubber.clone()),
+            face(0.015),
+        ));
+        // the spin mark: from the hub out to the rim's edge, in the wheel's x-z plane
+        w.spawn((
+            Mesh3d(self.spoke.clone()),
+            MeshMaterial3d(self.mark.clone()),
+            Transform::from_translation(
+                Vec3::Y * outward * (self.half_width + 0.012) + Vec3::Z * self.radius * 0.36,
+            ),
+        ));
     }
 }
 
