@@ -65,7 +65,8 @@ fn dress_car(
             commands.entity(w).despawn();
         }
         *poses = TickPoses::default();
-        let body = meshes.add(body::body_mesh(&body::BodyDims::of(&car.params)));
+        let dims = body::BodyDims::of(&car.params);
+        let body = meshes.add(body::body_mesh(&dims));
         // white: the body's colours are its vertices' (paint, glass, underside)
         let paint = materials.add(StandardMaterial {
             base_color: Color::WHITE,
@@ -77,15 +78,16 @@ fn dress_car(
             .with_children(|c| {
                 c.spawn((Mesh3d(body), MeshMaterial3d(paint)));
                 let lamp = meshes.add(Cuboid::from_length(0.22));
+                // on the boot deck, where the chase camera looks: actuator 1 (B1/C1, W1's
+                // side, the left) on the left
                 for a in 0..car.driveline.actuators.len() {
-                    let rear = car.corners[2].hardpoint_m;
                     c.spawn((
                         ActuatorLamp(a),
                         Mesh3d(lamp.clone()),
                         MeshMaterial3d(materials.add(palette::slip_state(SlipState::Open).bevy())),
                         Transform::from_translation(
-                            iso_to_bevy([rear[0], 0.0, 0.75]).as_vec3()
-                                + Vec3::Z * (a as f32 - 0.5) * 0.35,
+                            dims.lamp_anchor()
+                                + Vec3::new(0.0, 0.11, (a as f32 - 0.5) * 0.45),
                         ),
                     ));
                 }
@@ -139,7 +141,7 @@ impl WheelParts {
         let rim = meshes.add(Cylinder::new(radius * 0.68, 0.01).mesh().resolution(16));
         let hub = meshes.add(Cylinder::new(radius * 0.18, 0.03).mesh().resolution(8));
         let spoke = meshes.add(Cuboid::new(radius * 0.12, 0.02, radius * 0.62));
-        let unlit = |colour: Color| StandardMaterial {
+        let matte = |colour: Color| StandardMaterial {
             base_color: colour,
             perceptual_roughness: 0.8,
             ..default()
@@ -149,9 +151,9 @@ impl WheelParts {
             rim,
             hub,
             spoke,
-            rubber: materials.add(unlit(Color::srgb(0.05, 0.05, 0.05))),
-            steel: materials.add(unlit(Color::srgb(0.72, 0.74, 0.78))),
-            mark: materials.add(unlit(Color::srgb(1.0, 0.78, 0.05))),
+            rubber: materials.add(matte(Color::srgb(0.09, 0.09, 0.09))),
+            steel: materials.add(matte(Color::srgb(0.72, 0.74, 0.78))),
+            mark: materials.add(matte(Color::srgb(1.0, 0.78, 0.05))),
             half_width: width / 2.0,
             radius,
         }

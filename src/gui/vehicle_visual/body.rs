@@ -18,6 +18,14 @@ pub const PAINT: [f32; 4] = [0.55, 0.012, 0.015, 1.0];
 pub const GLASS: [f32; 4] = [0.02, 0.03, 0.05, 1.0];
 /// Inside of the wheel arches and the underside: near black.
 pub const UNDERSIDE: [f32; 4] = [0.01, 0.01, 0.01, 1.0];
+/// Bumpers: dark plastic, so nose and tail read as a car's from the chase camera.
+pub const BUMPER: [f32; 4] = [0.03, 0.03, 0.035, 1.0];
+/// Tail lights.
+pub const TAIL_LIGHT: [f32; 4] = [1.0, 0.03, 0.02, 1.0];
+/// Headlights.
+pub const HEAD_LIGHT: [f32; 4] = [0.9, 0.9, 0.8, 1.0];
+/// Share of the nose's and tail's height taken by the bumper, from the bottom.
+const BUMPER_SHARE: f32 = 0.3;
 
 /// Clearance between a tire and its arch (m): the arch's radius is the wheel's plus this, so
 /// the wheel can rise with the suspension's bump travel left at rest (about 0.1 m, see
@@ -45,9 +53,10 @@ pub struct BodyDims {
     pub bottom_y: f32,
     /// See `bottom_y`.
     pub roof_y: f32,
-    /// Half the body's width: half the track plus 6 cm, so the tires sit under the arches with
-    /// their outer face about flush with the flanks (a track of 1.8 m gives a 1.92 m body; the
-    /// collider is narrower, 1.7 m, a simplification of the physics, not of the picture).
+    /// Half the body's width: half the track plus 2 cm, so the tires sit under the arches with
+    /// their tread showing a few centimetres beyond the flanks, which the chase camera behind
+    /// the car needs to see the wheels at all (a track of 1.8 m gives a 1.84 m body; the collider
+    /// is narrower, 1.7 m, a simplification of the physics, not of the picture).
     pub half_width: f32,
     /// The wheels' centre height at rest (the wheel radius above the ground).
     pub wheel_centre_y: f32,
@@ -67,10 +76,16 @@ impl BodyDims {
             rear_axle_x: a - p.wheelbase_m as f32,
             bottom_y: BODY_CENTRE_FROM_CG.y - BODY_HALF_EXTENTS.y,
             roof_y: BODY_CENTRE_FROM_CG.y + BODY_HALF_EXTENTS.y,
-            half_width: 0.5 * p.track_m as f32 + 0.06,
+            half_width: 0.5 * p.track_m as f32 + 0.02,
             wheel_centre_y: p.wheel_radius_m as f32 - cg,
             wheel_radius: p.wheel_radius_m as f32,
         }
+    }
+
+    /// Where the actuator lamps sit: on the boot deck, on the car's centre line.
+    pub fn lamp_anchor(&self) -> Vec3 {
+        let x = self.rear_x + 0.3;
+        Vec3::new(x, self.top_y(x), 0.0)
     }
 
     /// Height of the belt line (where the glass starts): 60 % of the way from the bottom to the
@@ -246,23 +261,54 @@ pub fn body_mesh(d: &BodyDims) -> Mesh {
             UNDERSIDE,
         );
     }
-    // the nose and the tail
+    // the nose and the tail: a dark bumper below, paint above, and the lights
     for (x, facing) in [(d.front_x, 1.0f32), (d.rear_x, -1.0)] {
         let (t, s, u) = section(x);
-        let pts = [
-            Vec3::new(x, u, -w),
-            Vec3::new(x, u, w),
-            Vec3::new(x, s, w),
-            Vec3::new(x, t, wc),
-            Vec3::new(x, t, -wc),
-            Vec3::new(x, s, -w),
-        ];
-        for k in 1..pts.len() - 1 {
-            if facing > 0.0 {
-                b.tri(pts[0], pts[k + 1], pts[k], PAINT);
-            } else {
-                b.tri(pts[0], pts[k], pts[k + 1], PAINT);
+        let m = u + BUMPER_SHARE * (s - u);
+        let mut cap = |pts: &[Vec3], colour| {
+            for k in 1..pts.len() - 1 {
+                if facing > 0.0 {
+                    b.tri(pts[0], pts[k + 1], pts[k], colour);
+                } else {
+                    b.tri(pts[0], pts[k], pts[k + 1], colour);
+                }
             }
+        };
+        cap(
+            &[
+                Vec3::new(x, u, -w),
+                Vec3::new(x, u, w),
+                Vec3::new(x, m, w),
+                Vec3::new(x, m, -w),
+            ],
+            BUMPER,
+        );
+        cap(
+            &[
+                Vec3::new(x, m, -w),
+                Vec3::new(x, m, w),
+                Vec3::new(x, s, w),
+                Vec3::new(x, t, wc),
+                Vec3::new(x, t, -wc),
+                Vec3::new(x, s, -w),
+            ],
+            PAINT,
+        );
+        // a light in each upper corner, standing 5 mm proud of the face
+        let light = if facing > 0.0 { HEAD_LIGHT } else { TAIL_LIGHT };
+        let xl = x + facing * 0.005;
+        let (y0, y1) = (m + 0.45 * (s - m), s - 0.02);
+        for side in [-1.0f32, 1.0] {
+            let (z0, z1) = (side * (w - 0.06), side * (w - 0.36));
+            cap(
+                &[
+                    Vec3::new(xl, y0, z0.min(z1)),
+                    Vec3::new(xl, y0, z0.max(z1)),
+                    Vec3::new(xl, y1, z0.max(z1)),
+                    Vec3::new(xl, y1, z0.min(z1)),
+                ],
+                light,
+            );
         }
     }
     greenhouse(&mut b, d);
@@ -334,7 +380,7 @@ mod tests {
         let overhangs = (d.front_x - d.front_axle_x) + (d.rear_axle_x - d.rear_x);
         assert!((max.x - min.x - (p.wheelbase_m as f32 + overhangs)).abs() < 1e-4);
         assert!((min.y - d.bottom_y).abs() < 1e-4 && (max.y - d.roof_y).abs() < 1e-4);
-        assert!((max.z - 0.5 * p.track_m as f32 - 0.06).abs() < 1e-4 && (min.z + max.z).abs() < 1e-4);
+        assert!((max.z - 0.5 * p.track_m as f32 - 0.02).abs() < 0.01 && (min.z + max.z).abs() < 1e-4);
         // the arches: no part of the body comes within the wheel's radius of a wheel centre
         // (in the side view), so the wheels show
         for ax in [d.front_axle_x, d.rear_axle_x] {
