@@ -144,7 +144,8 @@ impl LeverLayout {
 
 /// Whether two boxes overlap, with [`LABEL_GAP_PX`] kept between them.
 fn collides(a: Rect, b: Rect) -> bool {
-    a.expand(LABEL_GAP_PX / 2.0).intersects(b.expand(LABEL_GAP_PX / 2.0))
+    a.expand(LABEL_GAP_PX / 2.0)
+        .intersects(b.expand(LABEL_GAP_PX / 2.0))
 }
 
 /// `r` moved (not resized) so it lies inside `area` where it fits; a box wider or taller than
@@ -182,10 +183,7 @@ fn place_names(xs: &[f32], sizes: &[Vec2], area: Rect) -> (Vec<Rect>, usize) {
         let mut row = 0;
         let rect = loop {
             let top = area.top() + row as f32 * row_h;
-            let want = Rect::from_center_size(
-                Pos2::new(xs[i], top + sizes[i].y / 2.0),
-                sizes[i],
-            );
+            let want = Rect::from_center_size(Pos2::new(xs[i], top + sizes[i].y / 2.0), sizes[i]);
             // inside the panel horizontally; the rows go down from `area`'s top
             let row_area = Rect::from_min_max(
                 Pos2::new(area.left(), top),
@@ -225,9 +223,12 @@ fn place_numbers(dots: &[Pos2], sizes: &[Vec2], area: Rect) -> Vec<Rect> {
         let steps = (area.height() / (s.y + LABEL_GAP_PX)).ceil() as i32;
         let stepped = (1..=steps).flat_map(|k| {
             let dy = k as f32 * (s.y + LABEL_GAP_PX);
-            [corners[0], corners[1]]
-                .into_iter()
-                .flat_map(move |c| [c.translate(Vec2::new(0.0, -dy)), c.translate(Vec2::new(0.0, dy))])
+            [corners[0], corners[1]].into_iter().flat_map(move |c| {
+                [
+                    c.translate(Vec2::new(0.0, -dy)),
+                    c.translate(Vec2::new(0.0, dy)),
+                ]
+            })
         });
         let free = |r: &Rect| {
             area.contains_rect(*r)
@@ -259,7 +260,10 @@ fn layout_lever(
         rect.left_top() + Vec2::new(6.0, 4.0),
         measure(title, title_font()),
     );
-    let name_sizes: Vec<Vec2> = nodes.iter().map(|n| measure(&name_text(n), name_font())).collect();
+    let name_sizes: Vec<Vec2> = nodes
+        .iter()
+        .map(|n| measure(&name_text(n), name_font()))
+        .collect();
     let number_sizes: Vec<Vec2> = nodes
         .iter()
         .map(|n| measure(&number_text(n), number_font()))
@@ -279,7 +283,10 @@ fn layout_lever(
     let row_h = name_sizes.iter().map(|s| s.y).fold(0.0, f32::max) + LABEL_GAP_PX;
     let names_top = edge.bottom() - rows as f32 * row_h;
     let inner = Rect::from_min_max(
-        Pos2::new(left, title.bottom() + number_h + NUMBER_OFFSET_PX + LABEL_GAP_PX),
+        Pos2::new(
+            left,
+            title.bottom() + number_h + NUMBER_OFFSET_PX + LABEL_GAP_PX,
+        ),
         Pos2::new(right, names_top - 4.0),
     );
     let (names, _) = place_names(
@@ -364,12 +371,8 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
         // a name moved off its member (a lower row, or pushed in from the edge) hangs from the
         // member's line by a leader
         let name = layout.names[k];
-        if name.top() > inner.bottom() + 6.0 || (name.center().x - p.x).abs() > name.width() / 2.0
-        {
-            painter.line_segment(
-                [Pos2::new(p.x, inner.bottom()), name.center_top()],
-                leader,
-            );
+        if name.top() > inner.bottom() + 6.0 || (name.center().x - p.x).abs() > name.width() / 2.0 {
+            painter.line_segment([Pos2::new(p.x, inner.bottom()), name.center_top()], leader);
         }
         painter.text(
             name.min,
@@ -382,7 +385,10 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
         let near = number.distance_to_pos(p) <= NUMBER_OFFSET_PX * 1.5;
         if !near {
             painter.line_segment(
-                [p, clamp_into(Rect::from_center_size(p, Vec2::ZERO), number).min],
+                [
+                    p,
+                    clamp_into(Rect::from_center_size(p, Vec2::ZERO), number).min,
+                ],
                 leader,
             );
         }
@@ -505,7 +511,9 @@ fn shared_range(levers: &[(String, Vec<Node>)]) -> (f64, f64) {
     let (lo, hi) = levers
         .iter()
         .flat_map(|(_, nodes)| nodes)
-        .fold((0.0f64, 1.0f64), |(a, b), n| (a.min(n.speed), b.max(n.speed)));
+        .fold((0.0f64, 1.0f64), |(a, b), n| {
+            (a.min(n.speed), b.max(n.speed))
+        });
     let pad = 0.1 * (hi - lo);
     (lo - pad, hi + pad)
 }
@@ -567,7 +575,7 @@ pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::driveline::{DrivelineKind, RavTvdParams, PAPER_WHEEL_INERTIA_KGM2};
+    use crate::driveline::{DrivelineKind, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams};
 
     /// Every driveline the panel draws: SA, OD, SPC-TVD, STC-TVD and the Rav-TVD in each of the
     /// paper's twelve configurations.
@@ -584,7 +592,10 @@ mod tests {
         }));
         specs
             .iter()
-            .map(|s| s.build(PAPER_WHEEL_INERTIA_KGM2).expect("default drivelines build"))
+            .map(|s| {
+                s.build(PAPER_WHEEL_INERTIA_KGM2)
+                    .expect("default drivelines build")
+            })
             .collect()
     }
 
@@ -610,7 +621,10 @@ mod tests {
         let ctx = egui::Context::default();
         let _ = ctx.run_ui(egui::RawInput::default(), |_| {});
         move |text: &str, font: FontId| {
-            ctx.fonts_mut(|f| f.layout_no_wrap(text.to_string(), font, Color32::WHITE).size())
+            ctx.fonts_mut(|f| {
+                f.layout_no_wrap(text.to_string(), font, Color32::WHITE)
+                    .size()
+            })
         }
     }
 
@@ -628,7 +642,8 @@ mod tests {
                 let range = shared_range(&levers);
                 for width in PANEL_WIDTHS_PX {
                     let panel = Rect::from_min_size(Pos2::ZERO, Vec2::new(width, PANEL_HEIGHT_PX));
-                    for ((title, nodes), rect) in levers.iter().zip(lever_rects(panel, levers.len()))
+                    for ((title, nodes), rect) in
+                        levers.iter().zip(lever_rects(panel, levers.len()))
                     {
                         let layout = layout_lever(rect, title, nodes, range, &mut measure);
                         let boxes: Vec<Rect> = layout.text_boxes().collect();

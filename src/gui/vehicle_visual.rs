@@ -86,15 +86,17 @@ fn dress_car(
                         Mesh3d(lamp.clone()),
                         MeshMaterial3d(materials.add(palette::slip_state(SlipState::Open).bevy())),
                         Transform::from_translation(
-                            dims.lamp_anchor()
-                                + Vec3::new(0.0, 0.11, (a as f32 - 0.5) * 0.45),
+                            dims.lamp_anchor() + Vec3::new(0.0, 0.11, (a as f32 - 0.5) * 0.45),
                         ),
                     ));
                 }
             });
         let wheel = WheelParts::new(
             car.params.wheel_radius_m as f32,
-            car.tire.coefficients.width_m.unwrap_or(DEFAULT_TIRE_WIDTH_M) as f32,
+            car.tire
+                .coefficients
+                .width_m
+                .unwrap_or(DEFAULT_TIRE_WIDTH_M) as f32,
             &mut meshes,
             &mut materials,
         );
@@ -161,8 +163,12 @@ impl WheelParts {
 
     /// The wheel's parts under its pose entity (local y is the axle, `outward` its outer side).
     fn spawn(&self, w: &mut ChildSpawnerCommands, outward: f32) {
-        let face = |depth: f32| Transform::from_translation(Vec3::Y * outward * (self.half_width + depth));
-        w.spawn((Mesh3d(self.tire.clone()), MeshMaterial3d(self.rubber.clone())));
+        let face =
+            |depth: f32| Transform::from_translation(Vec3::Y * outward * (self.half_width + depth));
+        w.spawn((
+            Mesh3d(self.tire.clone()),
+            MeshMaterial3d(self.rubber.clone()),
+        ));
         w.spawn((
             Mesh3d(self.rim.clone()),
             MeshMaterial3d(self.steel.clone()),

@@ -185,7 +185,8 @@ impl Builder {
         if (b - a).cross(c - a).length_squared() < 1e-12 {
             return;
         }
-        self.positions.extend([a.to_array(), b.to_array(), c.to_array()]);
+        self.positions
+            .extend([a.to_array(), b.to_array(), c.to_array()]);
         self.colours.extend([colour; 3]);
     }
 
@@ -375,12 +376,17 @@ mod tests {
         let v = positions(&mesh);
         // few vertices: cheap for a software renderer
         assert!(v.len() < 1000, "{} vertices", v.len());
-        let (min, max) = v.iter().fold((Vec3::MAX, Vec3::MIN), |(a, b), p| (a.min(*p), b.max(*p)));
+        let (min, max) = v
+            .iter()
+            .fold((Vec3::MAX, Vec3::MIN), |(a, b), p| (a.min(*p), b.max(*p)));
         // length: the shell's overhangs about the wheelbase; height: clearance to roof
         let overhangs = (d.front_x - d.front_axle_x) + (d.rear_axle_x - d.rear_x);
-        assert!((max.x - min.x - (p.wheelbase_m as f32 + overhangs)).abs() < 1e-4);
+        // (the lights stand 5 mm proud of the nose and the tail)
+        assert!((max.x - min.x - (p.wheelbase_m as f32 + overhangs + 0.01)).abs() < 1e-4);
         assert!((min.y - d.bottom_y).abs() < 1e-4 && (max.y - d.roof_y).abs() < 1e-4);
-        assert!((max.z - 0.5 * p.track_m as f32 - 0.02).abs() < 0.01 && (min.z + max.z).abs() < 1e-4);
+        assert!(
+            (max.z - 0.5 * p.track_m as f32 - 0.02).abs() < 0.01 && (min.z + max.z).abs() < 1e-4
+        );
         // the arches: no part of the body comes within the wheel's radius of a wheel centre
         // (in the side view), so the wheels show
         for ax in [d.front_axle_x, d.rear_axle_x] {
@@ -389,7 +395,10 @@ mod tests {
                 .iter()
                 .map(|p| Vec2::new(p.x, p.y).distance(centre))
                 .fold(f32::MAX, f32::min);
-            assert!(nearest > d.wheel_radius, "a vertex {nearest} m from the wheel centre");
+            assert!(
+                nearest > d.wheel_radius,
+                "a vertex {nearest} m from the wheel centre"
+            );
         }
         // a greenhouse: glass faces above the belt line, the roof painted
         let colours = match mesh.attribute(Mesh::ATTRIBUTE_COLOR) {
