@@ -23,6 +23,7 @@ mod recording;
 mod screenshot;
 mod stepping;
 mod surface;
+mod tire_marks;
 mod vehicle_visual;
 mod view;
 mod window_size;
@@ -125,6 +126,7 @@ impl Plugin for GuiPlugin {
                 panels::plugin,
                 screenshot::plugin,
                 stepping::plugin,
+                tire_marks::plugin,
             ));
         match &self.mode {
             WindowMode::Replay(playback) => {
