@@ -7,7 +7,8 @@
 //!
 //! | layer | modules | what it is |
 //! |---|---|---|
-//! | 1 | [`driveline`], [`tire`], [`plot`], [`files`], [`mcap_export`] | plain models and utilities, no Bevy types |
+//! | 0 | [`files`] | reading and naming files safely (size caps, safe file stems, atomic writes) |
+//! | 1 | [`driveline`], [`tire`], [`plot`], [`mcap_export`] | plain models and utilities, no Bevy types |
 //! | 2 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
 //! | 3 | [`scene`] | scene files: the schema a run is made of, loading and validation |
 //! | 4 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |

@@ -587,7 +587,7 @@ fn check_scene_text(text: &str) -> Result<bool, String> {
         Ok(scene) => {
             validate_scene(&scene).map_err(|e| format!("accepted, then invalid: {e}"))?;
             let ticks = ticks_of(&scene);
-            if !(ticks <= tvdsim::scene::MAX_TICKS as f64) {
+            if ticks.is_nan() || ticks > tvdsim::scene::MAX_TICKS as f64 {
                 return Err(format!("accepted a scene of {ticks} ticks"));
             }
             Ok(true)
@@ -639,92 +639,48 @@ fn fuzz_scene_reader_byte_mutation() {
     );
 }
 
-/// Every number of a parsed scene set to a hostile value through the struct (so every field is
-/// reached, not only the ones a shipped file writes): validation refuses it or it is usable.
+/// Every number of a scene set to a hostile value, reaching every field and not only the ones a
+/// shipped file writes: each shipped scene is parsed and written back in full (every field, its
+/// default included, as RON text: the reader's own format, which holds non-finite numbers too),
+/// then one to three of its numbers are replaced. Validation refuses the scene or it is usable;
+/// both must happen, or the harness is not reaching the validator.
 #[test]
 fn fuzz_scene_validation_on_every_field() {
-    let corpus: Vec<Scene> = scene_corpus()
+    let corpus: Vec<Vec<u8>> = scene_corpus()
         .iter()
-        .map(|t| parse_scene(std::str::from_utf8(t).unwrap(), Path::new("corpus.ron")).unwrap())
+        .map(|t| {
+            let scene =
+                parse_scene(std::str::from_utf8(t).unwrap(), Path::new("corpus.ron")).unwrap();
+            let full = tvdsim::scene::ron_options().to_string(&scene).unwrap();
+            // The full text must read back as the same scene, or the mutations below start
+            // from something the reader never accepts.
+            let back = parse_scene(&full, Path::new("corpus-full.ron"))
+                .unwrap_or_else(|e| panic!("a scene written in full does not read back: {e}"));
+            assert_eq!(format!("{back:?}"), format!("{scene:?}"));
+            full.into_bytes()
+        })
         .collect();
-    const NUMBERS: &[f64] = &[
-        0.0,
-        -0.0,
-        -1.0,
-        1e-300,
-        -1e-300,
-        1e300,
-        -1e300,
-        f64::MAX,
-        f64::MIN_POSITIVE,
-        1e9,
-        3.15576e7,
-        1e-9,
-        f64::NAN,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    run_watched(
+    let (tried, accepted) = run_watched(
         "scene fields",
         move |k| {
             let mut rng = Rng(seed(3) ^ k);
-            let scene = rng.pick(&corpus).clone();
-            let mut v = serde_json::to_value(&scene).unwrap();
-            let mut leaves = Vec::new();
-            number_leaves(&v, String::new(), &mut leaves);
+            let mut t = rng.pick(&corpus).clone();
             for _ in 0..1 + rng.below(3) {
-                let path = rng.pick(&leaves).clone();
-                let x = *rng.pick(NUMBERS);
-                set_number(&mut v, &path, x);
+                let spans = number_spans(&t);
+                if spans.is_empty() {
+                    break;
+                }
+                let at = *rng.pick(&spans);
+                t = replace(&t, at, rng.pick(HOSTILE_VALUES).as_bytes());
             }
-            v
+            String::from_utf8_lossy(&t).into_owned()
         },
-        |v| {
-            // JSON cannot hold a non-finite number: serde_json wrote null, so the non-finite ones
-            // go through the RON text instead, which can.
-            let Ok(scene) = serde_json::from_value::<Scene>(v.clone()) else {
-                return Ok(false);
-            };
-            let text = tvdsim::scene::ron_options()
-                .to_string(&scene)
-                .map_err(|e| e.to_string())?;
-            check_scene_text(&text)
-        },
+        |t| check_scene_text(t),
     );
-}
-
-fn number_leaves(v: &serde_json::Value, at: String, out: &mut Vec<String>) {
-    match v {
-        serde_json::Value::Number(_) => out.push(at),
-        serde_json::Value::Array(a) => {
-            for (i, x) in a.iter().enumerate() {
-                number_leaves(x, format!("{at}/{i}"), out);
-            }
-        }
-        serde_json::Value::Object(m) => {
-            for (k, x) in m {
-                number_leaves(x, format!("{at}/{k}"), out);
-            }
-        }
-        _ => {}
-    }
-}
-
-/// Sets the number at a JSON pointer; a non-finite value is stored as a string marker that
-/// [`Scene`] cannot read, so those are sent through a RON edit (see [`set_number`]'s caller).
-fn set_number(v: &mut serde_json::Value, pointer: &str, x: f64) {
-    if let Some(slot) = v.pointer_mut(pointer) {
-        let was_int = slot.is_u64() || slot.is_i64();
-        *slot = if was_int && x.is_finite() && x.fract() == 0.0 && x.abs() < 1.8e19 {
-            if x >= 0.0 {
-                serde_json::Value::from(x as u64)
-            } else {
-                serde_json::Value::from(x as i64)
-            }
-        } else {
-            serde_json::Number::from_f64(x).map_or(serde_json::Value::Null, Into::into)
-        };
-    }
+    assert!(
+        accepted > 0 && accepted < tried,
+        "{accepted} of {tried} accepted: every input should not fall on one side"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -891,7 +847,7 @@ fn check_replay_bytes(b: &[u8]) -> Result<bool, String> {
                 validate_scene(&seg.header.scene)
                     .map_err(|e| format!("accepted a replay whose segment {k} has {e}"))?;
                 let ticks = ticks_of(&seg.header.scene);
-                if !(ticks <= tvdsim::scene::MAX_TICKS as f64) {
+                if ticks.is_nan() || ticks > tvdsim::scene::MAX_TICKS as f64 {
                     return Err(format!("accepted a segment of {ticks} ticks"));
                 }
             }

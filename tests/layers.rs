@@ -5,9 +5,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The layers of `src/lib.rs`, lowest first.
+/// The layers of `src/lib.rs`, lowest (layer 0) first.
 const LAYERS: &[&[&str]] = &[
-    &["driveline", "tire", "plot", "files", "mcap_export"],
+    &["files"],
+    &["driveline", "tire", "plot", "mcap_export"],
     &["vehicle"],
     &["scene"],
     &["sim"],
@@ -182,10 +183,10 @@ fn the_layer_table_matches_lib_rs() {
     for (k, layer) in LAYERS.iter().enumerate() {
         let row = lib
             .lines()
-            .find(|l| l.starts_with(&format!("//! | {} |", k + 1)))
-            .unwrap_or_else(|| panic!("lib.rs has no row for layer {}", k + 1));
+            .find(|l| l.starts_with(&format!("//! | {} |", k)))
+            .unwrap_or_else(|| panic!("lib.rs has no row for layer {}", k));
         for m in *layer {
-            assert!(row.contains(&format!("[`{m}`]")), "layer {}: {row}", k + 1);
+            assert!(row.contains(&format!("[`{m}`]")), "layer {}: {row}", k);
         }
     }
 }

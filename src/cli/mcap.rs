@@ -126,7 +126,14 @@ pub(super) fn write_run_mcap(r: &RunResult, file: &Path, quiet: bool) -> Result<
     let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("{}: {e}", file.display()));
     let scene_ron = ron::ser::to_string_pretty(&r.scene, ron::ser::PrettyConfig::default())
         .map_err(|e| fail(&e))?;
-    let summary_json = serde_json::to_string_pretty(&r.summary).map_err(|e| fail(&e))?;
+    // The summary without the fields that measure the machine (wall time, real-time factor), so
+    // the same run, or its replay re-simulated, gives the same file byte for byte.
+    let mut summary = serde_json::to_value(&r.summary).map_err(|e| fail(&e))?;
+    if let Some(fields) = summary.as_object_mut() {
+        fields.remove("wall_time_s");
+        fields.remove("real_time_factor");
+    }
+    let summary_json = serde_json::to_string_pretty(&summary).map_err(|e| fail(&e))?;
     let ticks: Vec<Tick> = r.history.iter().map(|s| tick(&r.scene, s)).collect();
     let run = McapRun {
         scene_name: &r.scene.name,

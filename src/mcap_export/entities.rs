@@ -99,13 +99,8 @@ pub fn static_entities(car: &CarShape, ticks: &[Tick], stamp: Timestamp) -> Scen
     let r = car.wheel_radius_m;
     // A cylinder's axis is its z; turned a quarter about x it lies along the axle (y).
     let axle = axis_angle([1.0, 0.0, 0.0], std::f64::consts::FRAC_PI_2);
-    for k in 0..4 {
-        let mut w = entity(
-            format!("wheel/{}", CORNERS[k]),
-            &wheel_frame(k),
-            true,
-            stamp,
-        );
+    for (k, corner) in CORNERS.iter().enumerate() {
+        let mut w = entity(format!("wheel/{corner}"), &wheel_frame(k), true, stamp);
         w.cylinders.push(CylinderPrimitive {
             pose: pose([0.0; 3], axle),
             size: vec3([2.0 * r, 2.0 * r, car.wheel_width_m]),

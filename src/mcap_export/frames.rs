@@ -100,7 +100,7 @@ pub fn frame_transforms(
         [b.x_m, b.y_m, car.cg_height_m],
         chassis_rotation(b.heading_deg, b.roll_deg),
     )];
-    for k in 0..4 {
+    for (k, &spin) in spin_rad.iter().enumerate() {
         let c = car.wheel_centres_m[k];
         // The wheel centre sits its loaded radius above the ground: below the CG by the CG
         // height less that radius (body heave and pitch are not sampled).
@@ -116,7 +116,7 @@ pub fn frame_transforms(
             &hub_frame(k),
             wheel_frame(k),
             [0.0; 3],
-            axis_angle([0.0, 1.0, 0.0], spin_rad[k]),
+            axis_angle([0.0, 1.0, 0.0], spin),
         ));
     }
     FrameTransforms { transforms }

@@ -201,15 +201,7 @@ pub fn tires_and_driveline(
         let surface = own_surface
             .map(|s| &s.0)
             .or(app_surface.as_deref().map(|s| &s.0));
-        tires_and_driveline_step(
-            &mut car,
-            tf,
-            vel,
-            command,
-            surface,
-            dt,
-            &mut loads,
-        );
+        tires_and_driveline_step(&mut car, tf, vel, command, surface, dt, &mut loads);
     }
 }
 
