@@ -16,7 +16,7 @@ pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
             f.display()
         )));
     }
-    check_window_args(args.after)?;
+    // The scene first: a bad scene file is bad input (exit 2) whether or not a window can open.
     let scene = match &args.scene {
         Some(p) => load_scenes(std::slice::from_ref(p))?.remove(0),
         None => crate::scene::Scene {
@@ -25,6 +25,7 @@ pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
             ..Default::default()
         },
     };
+    check_window_args(args.after)?;
     let options = crate::gui::DriveOptions {
         screenshot: args.screenshot.clone(),
         after_s: args.after,

@@ -176,7 +176,16 @@ fn merge(args: &SweepMergeArgs) -> Result<(), Exit> {
 
 fn plot(args: &SweepPlotArgs) -> Result<(), Exit> {
     let file = args.dir.join("results.csv");
-    let mut table = crate::sweep::read_results(&file).map_err(|e| Exit::Usage(format!("{e:#}")))?;
+    // The reader's own messages do not always name the file (a CSV error gives only the record).
+    let mut table = crate::sweep::read_results(&file).map_err(|e| {
+        let shown = file.display().to_string();
+        let message = format!("{e:#}");
+        Exit::Usage(if message.contains(&shown) {
+            message
+        } else {
+            format!("{shown}: {message}")
+        })
+    })?;
     for f in &args.only {
         let (column, value) = f.split_once('=').ok_or_else(|| {
             Exit::Usage(format!(
