@@ -587,7 +587,7 @@ fn check_scene_text(text: &str) -> Result<bool, String> {
         Ok(scene) => {
             validate_scene(&scene).map_err(|e| format!("accepted, then invalid: {e}"))?;
             let ticks = ticks_of(&scene);
-            if !(ticks <= tvdsim::scene::MAX_TICKS as f64) {
+            if ticks.is_nan() || ticks > tvdsim::scene::MAX_TICKS as f64 {
                 return Err(format!("accepted a scene of {ticks} ticks"));
             }
             Ok(true)
@@ -891,7 +891,7 @@ fn check_replay_bytes(b: &[u8]) -> Result<bool, String> {
                 validate_scene(&seg.header.scene)
                     .map_err(|e| format!("accepted a replay whose segment {k} has {e}"))?;
                 let ticks = ticks_of(&seg.header.scene);
-                if !(ticks <= tvdsim::scene::MAX_TICKS as f64) {
+                if ticks.is_nan() || ticks > tvdsim::scene::MAX_TICKS as f64 {
                     return Err(format!("accepted a segment of {ticks} ticks"));
                 }
             }

@@ -33,7 +33,8 @@ fn a_replay_with_a_valid_checksum_and_a_hostile_scene_is_refused_like_the_scene_
     assert!(e.what.contains("field step_s"), "{e}");
 
     // Every hostile scene a scene file refuses, the replay refuses too: a few kinds.
-    let edits: [(&str, fn(&mut Scene)); 4] = [
+    type Edit = (&'static str, fn(&mut Scene));
+    let edits: [Edit; 4] = [
         ("vehicle.mass_kg", |s| s.vehicle.mass_kg = -1.0),
         ("maneuver.launch_s", |s| s.maneuver.launch_s = 3.0e7),
         ("maneuver.steer_deg.points", |s| {
