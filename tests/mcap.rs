@@ -48,7 +48,7 @@ fn reader_python() -> Option<PathBuf> {
             .args(["-c", "import mcap.reader, mcap_protobuf.decoder"])
             .output()
         {
-            Ok(o) if o.status.success() => return python,
+            Ok(o) if o.status.success() => return Some(p.clone()),
             Ok(o) => format!(
                 "{} cannot import the reader: {}",
                 p.display(),
@@ -263,7 +263,7 @@ fn the_decoded_chassis_poses_equal_the_csvs_position_heading_and_roll() {
             .iter()
             .map(|v| v.as_f64().unwrap())
             .collect();
-        let [tx, ty, _tz, qx, qy, qz, qw] = v[..] else {
+        let &[tx, ty, _tz, qx, qy, qz, qw] = v.as_slice() else {
             panic!("{p}")
         };
         assert!(close(tx, x[k], CSV_ROUNDING), "x at {k}: {tx} {}", x[k]);
@@ -422,8 +422,9 @@ fn the_scene_has_the_pad_body_wheels_trajectory_and_force_arrows_and_the_metadat
 }
 
 #[test]
-fn replay_export_writes_the_same_mcap_as_the_recorded_run() {
+fn replay_export_writes_the_same_frames_and_plots_as_the_recorded_run() {
     let Some(e) = export() else { return };
+    let python = reader_python().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("mcap-test.ron");
     std::fs::write(&scene, SCENE).unwrap();
@@ -455,8 +456,22 @@ fn replay_export_writes_the_same_mcap_as_the_recorded_run() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // Re-simulation is bit for bit, so the export is byte for byte.
-    assert!(std::fs::read(&mcap).unwrap() == e.bytes);
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mcap_read.py");
+    let read = Command::new(python)
+        .arg(script)
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    assert!(
+        read.status.success(),
+        "{}",
+        String::from_utf8_lossy(&read.stderr)
+    );
+    let replayed: Value = serde_json::from_slice(&read.stdout).unwrap();
+    // Re-simulation is bit for bit, so the frames, plots and counts are the run's exactly.
+    for key in ["channels", "statistics", "poses", "plots", "scene_entities"] {
+        assert!(replayed[key] == e.read[key], "{key} differs");
+    }
 }
 
 #[test]

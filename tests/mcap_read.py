@@ -86,7 +86,8 @@ def main(path):
             elif topic == "/scene":
                 for e in decoded.entities:
                     entity_ids.add(e.id)
-                if not out["scene_first_update"]:
+                # The update with the pad (the static entities, written once at the first sample).
+                if not out["scene_first_update"] and any(e.id == "pad" for e in decoded.entities):
                     out["scene_first_update"] = {
                         e.id: {
                             "frame": e.frame_id,

@@ -264,3 +264,96 @@ pub fn encode_mcap(run: &McapRun) -> Result<(Vec<u8>, McapStats), McapError> {
     };
     Ok((out.writer.into_inner().into_inner(), stats))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mcap_export::{CarShape, Tick};
+
+    fn tick(t_s: f64, shafts: usize) -> Tick {
+        Tick {
+            body: BodyState {
+                t_s,
+                ..Default::default()
+            },
+            command: CommandState::default(),
+            wheels: [WheelState::default(); 4],
+            wheel_steer_deg: [0.0; 4],
+            actuators: [ActuatorState::default(); 2],
+            shafts_radps: vec![0.0; shafts],
+            yaw_control: YawControlState::default(),
+        }
+    }
+
+    fn run<'a>(ticks: &'a [Tick], names: &'a [String], actuators: &'a [String; 2]) -> McapRun<'a> {
+        McapRun {
+            scene_name: "t",
+            scene_ron: "Scene()",
+            summary_json: "{}",
+            start_time_s: -1.0,
+            car: CarShape {
+                wheel_centres_m: [
+                    [1.0, 0.9, -0.2],
+                    [1.0, -0.9, -0.2],
+                    [-1.0, 0.9, -0.2],
+                    [-1.0, -0.9, -0.2],
+                ],
+                wheel_radius_m: 0.31,
+                wheel_width_m: 0.22,
+                body_centre_m: [0.0; 3],
+                body_half_extents_m: [2.0, 0.8, 0.5],
+                cg_height_m: 0.55,
+            },
+            shaft_names: names,
+            actuator_names: actuators,
+            ticks,
+        }
+    }
+
+    #[test]
+    fn times_before_the_start_backwards_or_not_finite_are_refused_naming_the_sample() {
+        let names = vec!["a".to_string()];
+        let act = ["B1".to_string(), "B2".to_string()];
+        for bad in [-1.5, f64::NAN, f64::INFINITY] {
+            let ticks = [tick(0.0, 1), tick(bad, 1)];
+            let e = encode_mcap(&run(&ticks, &names, &act)).unwrap_err();
+            assert!(
+                matches!(e, McapError::BadTime { index: 1, .. }),
+                "{bad}: {e}"
+            );
+        }
+        let ticks = [tick(0.5, 1), tick(0.4, 1)];
+        let e = encode_mcap(&run(&ticks, &names, &act)).unwrap_err();
+        assert!(e.to_string().contains("sample 1"), "{e}");
+        assert!(matches!(
+            encode_mcap(&run(&[], &names, &act)),
+            Err(McapError::NoSamples)
+        ));
+        let ticks = [tick(0.0, 2)];
+        let e = encode_mcap(&run(&ticks, &names, &act)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                McapError::ShaftCount {
+                    found: 2,
+                    expected: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn log_time_is_nanoseconds_since_the_runs_start() {
+        let names = vec!["a".to_string()];
+        let act = ["B1".to_string(), "B1".to_string()];
+        let ticks = [tick(-0.99, 1), tick(0.25, 1)];
+        let (bytes, stats) = encode_mcap(&run(&ticks, &names, &act)).unwrap();
+        assert_eq!(stats.time_range_ns, (10_000_000, 1_250_000_000));
+        assert!(bytes.starts_with(b"\x89MCAP0\r\n"));
+        // Two actuators of one name still get a topic each.
+        assert!(stats.topics.contains(&"/actuator/B1".to_string()));
+        assert!(stats.topics.contains(&"/actuator/B1_2".to_string()));
+    }
+}
