@@ -472,6 +472,8 @@ fn replay_export_writes_the_same_frames_and_plots_as_the_recorded_run() {
     for key in ["channels", "statistics", "poses", "plots", "scene_entities"] {
         assert!(replayed[key] == e.read[key], "{key} differs");
     }
+    // The summary record leaves out the machine's fields, so the whole file is the run's.
+    assert!(std::fs::read(&mcap).unwrap() == e.bytes, "the files differ");
 }
 
 #[test]
