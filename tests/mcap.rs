@@ -145,17 +145,7 @@ fn export() -> Option<&'static Export> {
                 "{}",
                 String::from_utf8_lossy(&out.stderr)
             );
-            let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mcap_read.py");
-            let read = Command::new(python)
-                .arg(script)
-                .arg(&mcap)
-                .output()
-                .unwrap();
-            assert!(
-                read.status.success(),
-                "the reader failed: {}",
-                String::from_utf8_lossy(&read.stderr)
-            );
+            let read = read_back(&python, &mcap);
             Some(Export {
                 csv: Csv::read(&dir.path().join("mcap-test.csv")),
                 read: serde_json::from_slice(&read.stdout).unwrap(),
@@ -168,6 +158,19 @@ fn export() -> Option<&'static Export> {
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
+}
+
+/// The independent reader's output on `mcap`: `tests/mcap_read.py` run by `python`, which must
+/// succeed.
+fn read_back(python: &Path, mcap: &Path) -> std::process::Output {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mcap_read.py");
+    let read = Command::new(python).arg(script).arg(mcap).output().unwrap();
+    assert!(
+        read.status.success(),
+        "the reader failed: {}",
+        String::from_utf8_lossy(&read.stderr)
+    );
+    read
 }
 
 #[test]
@@ -456,18 +459,7 @@ fn replay_export_writes_the_same_frames_and_plots_as_the_recorded_run() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mcap_read.py");
-    let read = Command::new(python)
-        .arg(script)
-        .arg(&mcap)
-        .output()
-        .unwrap();
-    assert!(
-        read.status.success(),
-        "{}",
-        String::from_utf8_lossy(&read.stderr)
-    );
-    let replayed: Value = serde_json::from_slice(&read.stdout).unwrap();
+    let replayed: Value = serde_json::from_slice(&read_back(&python, &mcap).stdout).unwrap();
     // Re-simulation is bit for bit, so the frames, plots and counts are the run's exactly.
     for key in ["channels", "statistics", "poses", "plots", "scene_entities"] {
         assert!(replayed[key] == e.read[key], "{key} differs");
