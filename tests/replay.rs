@@ -445,3 +445,67 @@ fn a_replay_with_a_reset_exports_one_csv_per_segment() {
         t_end(&first)
     );
 }
+
+#[test]
+fn a_recording_from_before_a_physics_change_upgrades_to_a_new_file_that_verifies() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_tvdsim");
+    // The window drive with a reset, as if an older build had recorded it: the same scenes and
+    // commands, samples whose y and yaw rate differ in the last digits.
+    let mut old = Replay::read(Path::new("tests/replays/window_drive_with_reset.tvdr")).unwrap();
+    old.tool_version = "0.0.1".into();
+    let last = old.segments.len() - 1;
+    old.segments[last].samples[3].values[1] += 2.5e-9;
+    old.segments[0].samples[5].values[2] -= 1e-12;
+    let old_path = dir.path().join("old.tvdr");
+    old.write_new(&old_path).unwrap();
+    let old_bytes = std::fs::read(&old_path).unwrap();
+    let verify = |p: &Path| {
+        Command::new(bin)
+            .args(["replay", "verify"])
+            .arg(p)
+            .output()
+            .unwrap()
+    };
+    assert_eq!(verify(&old_path).status.code(), Some(1), "stale samples");
+
+    let new_path = dir.path().join("new.tvdr");
+    let out = succeeds(
+        Command::new(bin)
+            .args(["replay", "upgrade"])
+            .arg(&old_path)
+            .arg("--out")
+            .arg(&new_path),
+    );
+    let report = String::from_utf8_lossy(&out.stdout);
+    let y_line = report
+        .lines()
+        .find(|l| l.trim_start().starts_with("y_m "))
+        .unwrap_or_else(|| panic!("no y_m change in:\n{report}"));
+    let y_change: f64 = y_line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!((y_change - 2.5e-9).abs() < 1e-12, "{y_line}");
+    assert!(report.contains("recorded by tvdsim 0.0.1"), "{report}");
+
+    // the new file verifies, keeps every scene and command, and the old one is untouched
+    assert!(verify(&new_path).status.success());
+    let new = Replay::read(&new_path).unwrap();
+    assert_eq!(new.segments.len(), old.segments.len());
+    for (a, b) in old.segments.iter().zip(&new.segments) {
+        assert!(a.header == b.header && a.commands == b.commands);
+        assert_eq!(a.samples.len(), b.samples.len());
+    }
+    assert_eq!(new.tool_version, env!("CARGO_PKG_VERSION"));
+    assert_eq!(std::fs::read(&old_path).unwrap(), old_bytes);
+
+    // an existing --out is refused and left as it was
+    let again = Command::new(bin)
+        .args(["replay", "upgrade"])
+        .arg(&old_path)
+        .arg("--out")
+        .arg(&new_path)
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("never overwritten"));
+    assert_eq!(Replay::read(&new_path).unwrap(), new);
+}

@@ -127,6 +127,10 @@ pub(crate) enum ReplayAction {
     Verify(VerifyArgs),
     /// Re-simulate and write the same CSV columns as `tvdsim run`.
     Export(ExportArgs),
+    /// Re-simulate with this build's physics and write a new replay with the same scenes and
+    /// commands and new samples (for a recording made before a deliberate physics change); the
+    /// original is kept, an existing --out never replaced.
+    Upgrade(UpgradeArgs),
 }
 
 // `tvdsim replay FILE`: playback in the window.
@@ -157,6 +161,16 @@ pub(crate) struct PlayArgs {
 pub(crate) struct VerifyArgs {
     // The replay file to re-simulate.
     pub(crate) file: PathBuf,
+}
+
+// `tvdsim replay upgrade FILE --out NEW.tvdr`.
+#[derive(Args, Debug)]
+pub(crate) struct UpgradeArgs {
+    // The replay to re-simulate.
+    pub(crate) file: PathBuf,
+    /// The new replay file (must not exist).
+    #[arg(long)]
+    pub(crate) out: PathBuf,
 }
 
 // `tvdsim replay export FILE --csv OUT --mcap OUT.mcap` (one of them at least).

@@ -4,6 +4,7 @@
 
 mod format;
 mod record;
+mod upgrade;
 mod verify;
 
 pub use format::{
@@ -11,6 +12,7 @@ pub use format::{
     SegmentHeader,
 };
 pub use record::{Recording, ReplayFeed, ReplayPlugin, new_recording_path, sample_values};
+pub use upgrade::{SampleChange, Upgrade, upgrade};
 pub use verify::{
     SAMPLE_EVERY_S, first_bit_difference, first_divergence, record_scene, resimulate,
     resimulate_segment, sample_every_ticks,

@@ -1,8 +1,10 @@
 //! `tvdsim replay`: a recorded run played in the window ([`play`]), verified to re-simulate bit for
-//! bit ([`verify`]), or exported to CSV ([`export`]).
+//! bit ([`verify`]), exported to CSV and MCAP ([`export`]), or re-simulated into a new file after a
+//! physics change ([`upgrade`]).
 
 mod export;
 mod play;
+mod upgrade;
 mod verify;
 
 use std::path::Path;
@@ -16,6 +18,7 @@ pub(super) fn run(args: &ReplayArgs) -> Result<(), Exit> {
     match &args.action {
         Some(ReplayAction::Verify(a)) => verify::run(a),
         Some(ReplayAction::Export(a)) => export::run(a),
+        Some(ReplayAction::Upgrade(a)) => upgrade::run(a),
         None => play::run(&args.play),
     }
 }
