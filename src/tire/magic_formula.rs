@@ -229,8 +229,20 @@ fn lateral_curve(
 
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the combined-slip weighting kernel.
 fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
-    let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    (c * kernel_argument(b * x, e).atan()).cos()
+}
+
+/// `B x - E (B x - atan(B x))` from `bx = B x`. With `E = 0` (REX1 = REX2 = 0 or REY1 = REY2 =
+/// 0: the default set and Pacejka's 205/60R15 file) the curvature term is `0 * finite`, a zero,
+/// and `bx - 0` is `bx`: skipping it and its arctangent gives the same number bit for bit (a
+/// zero's sign may differ, and the kernel's cosine is even). A non-finite `bx` keeps the full
+/// form, whose `0 * inf` is the NaN it always was.
+fn kernel_argument(bx: f64, e: f64) -> f64 {
+    if e == 0.0 && bx.is_finite() {
+        bx
+    } else {
+        bx - e * (bx - bx.atan())
+    }
 }
 
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
@@ -263,7 +275,6 @@ pub(crate) struct AtSlipAngle {
     /// Load, slip angle and camber are usable (else every force is 0).
     usable: bool,
     fz_n: f64,
-    alpha_rad: f64,
     fx_shape: LongitudinalShape,
     // Gxa, (4.E51)-(4.E57), but its kappa-dependent Bxa (4.E54)
     rbx1: f64,
@@ -274,7 +285,6 @@ pub(crate) struct AtSlipAngle {
     cxa: f64,
     exa: f64,
     // Fy0 and Gyk, (4.E19)-(4.E28) and (4.E58)-(4.E67)
-    fy_curve: Curve,
     ky_n_per_rad: f64,
     fy0_n: f64,
     mu_y: f64,
@@ -320,7 +330,6 @@ impl AtSlipAngle {
         Self {
             usable,
             fz_n,
-            alpha_rad,
             fx_shape,
             rbx1: c.rbx1,
             rbx2: c.rbx2,
@@ -329,7 +338,6 @@ impl AtSlipAngle {
             alpha_s: alpha_rad + shxa,             // (4.E53)
             cxa: c.rcx1,                           // (4.E55)
             exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
-            fy_curve,
             ky_n_per_rad: ky,
             fy0_n: fy0,
             mu_y,
