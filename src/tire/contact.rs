@@ -152,8 +152,23 @@ impl TireModel {
         .iter()
         .chain([state.deflection_x_m, state.deflection_y_m].iter())
         .all(|x| x.is_finite());
-        let old = *state;
-        let kind = if !finite {
+        // One expression, so the few hundred bytes are written where the caller keeps them
+        // rather than built here and copied there.
+        PreparedContact {
+            old: *state,
+            kind: self.prepared_kind(finite, state, input, dt_s),
+        }
+    }
+
+    /// The [`Prepared`] variant of [`Self::prepare`]; `finite`: every input is finite.
+    fn prepared_kind(
+        &self,
+        finite: bool,
+        state: &TireState,
+        input: &ContactInput,
+        dt_s: f64,
+    ) -> Prepared {
+        if !finite {
             Prepared::Keep
         } else if input.fz_n <= 0.0 {
             Prepared::Reset
@@ -182,16 +197,17 @@ impl TireModel {
                 camber_rad: input.camber_rad,
             };
             let slip = SpinFree::new(c, state, input.fz_n, &kinematics, dt_s);
-            let mf = AtSlipAngle::new(
-                c,
-                input.fz_n,
-                slip.alpha_rad(),
-                input.camber_rad,
-                slip.shift_scale(),
-            );
-            Prepared::Ready(Ready { slip, mf })
-        };
-        PreparedContact { old, kind }
+            Prepared::Ready(Ready {
+                mf: AtSlipAngle::new(
+                    c,
+                    input.fz_n,
+                    slip.alpha_rad(),
+                    input.camber_rad,
+                    slip.shift_scale(),
+                ),
+                slip,
+            })
+        }
     }
 
     /// Combined-slip steady-state Magic Formula forces `(fx_n, fy_n)` at zero camber, in the

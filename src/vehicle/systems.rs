@@ -261,7 +261,10 @@ pub fn tires_and_driveline_step(
             camber_rad: wheel.camber_rad,
             friction_scale: wheel.surface_mu_scale,
         };
-        let contact = car.tire.prepare(&wheel.tire_state, &input, dt);
+        // Prepared straight into its slot: a prepared contact is a few hundred bytes, and
+        // moving it there afterwards was a memcpy per wheel and tick.
+        let (_, contact) =
+            prepared[k].insert((input, car.tire.prepare(&wheel.tire_state, &input, dt)));
         // Only the longitudinal force and its slope enter the driveline (the mirror changes
         // neither).
         let (fx_n, dfx_domega) = contact.predict_longitudinal(omega);
@@ -274,7 +277,6 @@ pub fn tires_and_driveline_step(
             torque_nm: -fx_n * r - rr * fade,
             slope_nm_per_radps: -r * dfx_domega + rr_slope,
         };
-        prepared[k] = Some((input, contact));
     }
     let actuator_n = if command.yaw_control {
         let input = control_input(car, vel, forward_speed, command.steer_deg, dt);
