@@ -275,13 +275,12 @@ impl PreparedContact {
         let Some((ready, s)) = self.slips(omega_radps) else {
             return (0.0, 0.0);
         };
-        let fx_n = ready.mf.fx_n(s.kappa);
-        (fx_n, Self::slope(ready, &s, fx_n))
+        Self::fx_and_slope(ready, &s)
     }
 
     /// [`TireModel::commit`] at wheel spin `omega_radps`: the forces, and `state` advanced.
     pub fn commit(&self, omega_radps: f64, state: &mut TireState) -> ContactForces {
-        // The state update does not need the implicit slope: skip its extra evaluation.
+        // The state update does not need the implicit slope: skip its extra work.
         let (forces, next) = self.at_spin(omega_radps, false);
         *state = next;
         forces
@@ -297,21 +296,16 @@ impl PreparedContact {
         }
     }
 
-    /// dfx/domega at the slips `s`, where the force is `fx_n`.
-    fn slope(ready: &Ready, s: &slip::SlipStep, fx_n: f64) -> f64 {
+    /// `(fx_n, dfx/domega)` at the slips `s`: the Magic Formula's dFx/dkappa in closed form
+    /// (see `AtSlipAngle::fx_and_slope`) times the slip step's dkappa/domega. A one-sided
+    /// difference did this before: a second evaluation of Fx per wheel and tick, and ~1e-6
+    /// relative off the derivative.
+    fn fx_and_slope(ready: &Ready, s: &slip::SlipStep) -> (f64, f64) {
         if s.dkappa_domega == 0.0 {
-            return 0.0;
+            return (ready.mf.fx_n(s.kappa), 0.0);
         }
-        // dFx/dkappa of the combined-slip formula by a one-sided difference from the value
-        // already computed: the analytic form (through Gxa's kappa-dependent Bxa) is long, and
-        // the slope only sets the implicit coupling, where ~1e-6 relative is plenty. The step
-        // points towards zero slip so it never crosses the 1.5 slip cap.
-        let h = -1e-7 * (1.0 + s.kappa.abs()) * s.kappa.signum();
-        let h = if h == 0.0 { 1e-7 } else { h };
-        // Only Fx is needed there: the longitudinal half of the same formula, not all of it.
-        let fx_h = ready.mf.fx_n(s.kappa + h);
-        let dfx_dkappa = (fx_h - fx_n) / h;
-        dfx_dkappa * s.dkappa_domega
+        let (fx_n, dfx_dkappa) = ready.mf.fx_and_slope(s.kappa);
+        (fx_n, dfx_dkappa * s.dkappa_domega)
     }
 
     fn at_spin(&self, omega_radps: f64, with_derivative: bool) -> (ContactForces, TireState) {
@@ -325,7 +319,7 @@ impl PreparedContact {
         };
         let m = ready.mf.forces(s.kappa);
         let dfx_domega = if with_derivative {
-            Self::slope(ready, &s, m.fx_n)
+            Self::fx_and_slope(ready, &s).1
         } else {
             0.0
         };
@@ -477,6 +471,82 @@ mod tests {
         let expected = combined_forces_scaled(&m.coefficients, fz, kappa, alpha, 0.0, scale);
         assert!((f.fx_n - expected.fx_n).abs() < 1e-3 * expected.fx_n.abs());
         assert!((f.fy_n - expected.fy_n).abs() < 1e-3 * expected.fy_n.abs());
+    }
+
+    /// The worst error of the implicit slope against a central difference of the committed Fx,
+    /// relative to the slope's own scale at that wheel, `Kx dkappa/domega` (the slip stiffness
+    /// through the slip step: the slope at zero slip), over loads, speeds, slip ratios (both
+    /// sides of the peak, driving and braking), slip angles, cambers and road friction scales;
+    /// `slope` gives the slope to test from the prepared contact and the spin. Also the force
+    /// at the predicted spin must be the commit's, bit for bit. The central difference steps
+    /// omega by 1e-6 relative (kappa by about 1e-7): its truncation error, about
+    /// `(B dkappa)^2 / 6` with B up to ~50 on ice, and its rounding, about `eps Fx / (Kx
+    /// dkappa)`, are both below 1e-9 of that scale.
+    fn worst_slope_error(slope: impl Fn(&PreparedContact, f64) -> f64) -> (f64, String) {
+        let m = model();
+        let dt = 0.005;
+        let mut worst = (0.0, String::new());
+        let mut compared = 0;
+        for fz in [1500.0, 4000.0, 7000.0] {
+            for vx in [3.0, 12.0, 25.0] {
+                for kappa in [-0.5, -0.1, -0.03, 0.01, 0.06, 0.15, 0.4] {
+                    for alpha_deg in [-6.0f64, 0.0, 2.0, 9.0] {
+                        for (camber, mu) in [(0.0, 1.0), (0.03, 1.0), (0.0, 0.5), (-0.02, 0.2)] {
+                            let state = TireState {
+                                deflection_x_m: 0.01 * kappa,
+                                deflection_y_m: -0.001,
+                            };
+                            let omega = vx * (1.0 + kappa) / RE;
+                            let inp = ContactInput {
+                                camber_rad: camber,
+                                friction_scale: mu,
+                                ..input(fz, vx, vx * alpha_deg.to_radians().tan(), omega)
+                            };
+                            let prepared = m.prepare(&state, &inp, dt);
+                            let Prepared::Ready(ready) = &prepared.kind else {
+                                panic!("a wheel on the road");
+                            };
+                            let dkappa_domega = ready.slip.at_spin(omega).dkappa_domega;
+                            let kx = combined_forces(&m.coefficients, fz, 0.0, 0.0, 0.0).kx_n;
+                            let scale = kx * dkappa_domega.abs();
+                            let fx_at = |w: f64| {
+                                let mut s = state;
+                                let at = ContactInput {
+                                    omega_radps: w,
+                                    ..inp
+                                };
+                                m.commit(&mut s, &at, dt).fx_n
+                            };
+                            assert_eq!(prepared.predict_longitudinal(omega).0, fx_at(omega));
+                            let h = 1e-6 * omega.abs();
+                            let central = (fx_at(omega + h) - fx_at(omega - h)) / (2.0 * h);
+                            let err = (slope(&prepared, omega) - central).abs() / scale;
+                            if err > worst.0 {
+                                worst = (
+                                    err,
+                                    format!(
+                                        "Fz {fz} vx {vx} kappa {kappa} alpha {alpha_deg} deg \
+                                         camber {camber} mu {mu}: slope vs central {central}"
+                                    ),
+                                );
+                            }
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 1008);
+        worst
+    }
+
+    /// Regression: the slope was a one-sided difference of step 1e-7 in kappa, off by about
+    /// `h/2` times the curve's curvature over the stiffness, 1e-7 to 1e-6 of the slope's scale
+    /// (more on ice, where B is larger); the closed form is the derivative to rounding.
+    #[test]
+    fn implicit_slope_is_the_derivative_of_the_committed_force() {
+        let (worst, at) = worst_slope_error(|p, omega| p.predict(omega).dfx_domega);
+        assert!(worst < 1e-8, "largest error of the slope {worst:e} at {at}");
     }
 
     #[test]

@@ -80,6 +80,40 @@ impl Curve {
         let bx = self.b * x;
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
     }
+
+    /// `(self.eval(slip), dy/dslip)`, the value the same bit for bit (the same sine of the same
+    /// angle), the slope from the same two arctangents: with `u = B x - E (B x - atan(B x))`,
+    /// `dy/dx = D C cos(C atan u) / (1 + u^2) * B (1 - E + E / (1 + (B x)^2))`, E held at its
+    /// value on this side of `x = 0` (where PEX4 may make it jump).
+    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
+        let x = slip + self.sh;
+        let bx = self.b * x;
+        let u = bx - self.e * (bx - bx.atan());
+        let angle = self.c * u.atan();
+        let du_dx = self.b * (1.0 - self.e + self.e / (1.0 + bx * bx));
+        (
+            self.d * angle.sin() + self.sv,
+            self.d * self.c * angle.cos() / (1.0 + u * u) * du_dx,
+        )
+    }
+}
+
+/// `cos(atan x)` as `1 / sqrt(1 + x^2)`: the same function (cos(atan x) = 1 / sqrt(1 + x^2) for
+/// every real x), one square root instead of an arctangent and a cosine. It may differ from the
+/// two-call form in the last bit; no libm call is approximated.
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
+/// `sin(2 atan x)` as `2 x / (1 + x^2)`: the same function (the double-angle formula with
+/// tan(atan x) = x), no transcendental call. It may differ from the two-call form in the last
+/// bit. An infinite `x` is sin(+-pi), a zero (the quotient would be inf / inf).
+pub(crate) fn sin_2atan(x: f64) -> f64 {
+    if x.is_infinite() {
+        0.0
+    } else {
+        2.0 * x / (1.0 + x * x)
+    }
 }
 
 /// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
@@ -206,7 +240,7 @@ fn lateral_curve(
             .min(1.0); // (4.E24)
     let ky = c.pky1
         * fz0
-        * (2.0 * (fz_n / nonzero(c.pky2 * fz0)).atan()).sin()
+        * sin_2atan(fz_n / nonzero(c.pky2 * fz0))
         * (1.0 - c.pky3 * gamma_rad.abs())
         * c.lky; // (4.E25)
     let by = ky / nonzero(cy * dy); // (4.E26)
@@ -243,6 +277,16 @@ fn kernel_argument(bx: f64, e: f64) -> f64 {
     } else {
         bx - e * (bx - bx.atan())
     }
+}
+
+/// `(weighting_kernel(b, c, e, x), d/db of it)`, the value the same bit for bit: with `v = B x -
+/// E (B x - atan(B x))`, `d/db = -C sin(C atan v) / (1 + v^2) * x (1 - E + E / (1 + (B x)^2))`.
+fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
+    let bx = b * x;
+    let v = kernel_argument(bx, e);
+    let angle = c * v.atan();
+    let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
+    (angle.cos(), -c * angle.sin() / (1.0 + v * v) * dv_db)
 }
 
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
@@ -320,13 +364,13 @@ impl AtSlipAngle {
         let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
         let mu_y = fy_curve.d / fz_n;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
-        let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
+        let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
         let cyk = c.rcy1; // (4.E63)
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
         let dvyk = mu_y
             * fz_n
             * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
-            * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
+            * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
         Self {
             usable,
             fz_n,
@@ -358,12 +402,40 @@ impl AtSlipAngle {
     fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
         let fx_curve = self.fx_shape.curve(kappa);
         let fx0 = fx_curve.eval(kappa); // (4.E9)
-        let bxa = self.rbx1 * (self.rbx2 * kappa).atan().cos() * self.lxal; // (4.E54)
+        let bxa = self.rbx1 * cos_atan(self.rbx2 * kappa) * self.lxal; // (4.E54)
         let gxa = normalised(
             weighting_kernel(bxa, self.cxa, self.exa, self.alpha_s),
             weighting_kernel(bxa, self.cxa, self.exa, self.shxa), // (4.E52)
         ); // (4.E51)
         (gxa * fx0, fx_curve, fx0, gxa) // (4.E50)
+    }
+
+    /// `(self.fx_n(kappa), dFx/dkappa)`: the force the same bit for bit, the slope in closed
+    /// form, the derivative of (4.E50) `Fx = Gxa Fx0` through Fx0 (4.E9) and through Gxa's
+    /// kappa-dependent Bxa (4.E54): with `z = RBX2 kappa`, `Bxa = RBX1 LXAL / sqrt(1 + z^2)`,
+    /// `dBxa/dkappa = -RBX1 LXAL RBX2 z / (1 + z^2)^(3/2)`, and `Gxa = k(alpha_s) / k(SHxa)`
+    /// (4.E51, 4.E52), `dGxa/dBxa = (k'(alpha_s) - Gxa k'(SHxa)) / k(SHxa)`. Ex, Exa and the
+    /// shifts do not depend on kappa (Ex only jumps with the sign of `kappa + SHx`, and is taken
+    /// on this side). It replaces a one-sided difference that evaluated Fx a second time.
+    pub(crate) fn fx_and_slope(&self, kappa: f64) -> (f64, f64) {
+        if !self.usable || !kappa.is_finite() {
+            return (0.0, 0.0);
+        }
+        let (fx0, dfx0) = self.fx_shape.curve(kappa).eval_with_slope(kappa); // (4.E9)
+        let z = self.rbx2 * kappa;
+        let q = cos_atan(z);
+        let bxa = self.rbx1 * q * self.lxal; // (4.E54)
+        let dbxa = -self.rbx1 * self.lxal * self.rbx2 * z * q * q * q;
+        let (kn, dkn) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.alpha_s);
+        let (kd, dkd) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.shxa); // (4.E52)
+        let gxa = normalised(kn, kd); // (4.E51)
+        // `normalised` leaves a vanishing normaliser out; so does its derivative
+        let dgxa_dbxa = if kd.abs() > TINY {
+            (dkn - gxa * dkd) / kd
+        } else {
+            dkn
+        };
+        (gxa * fx0, dgxa_dbxa * dbxa * fx0 + gxa * dfx0) // (4.E50)
     }
 
     /// `self.forces(kappa).fx_n` alone, the same number bit for bit, without the lateral half.

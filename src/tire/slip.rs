@@ -93,7 +93,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::coefficients::MfCoefficients;
-use super::magic_formula::{friction_limited_slips, load_change, nominal_load_n};
+use super::magic_formula::{friction_limited_slips, load_change, nominal_load_n, sin_2atan};
 
 /// `VXLOW` when the coefficients have none, m/s: the value of every PAC2002 file at hand (the
 /// five in Chrono's data, including Sedan_Pac02Tire.tir whose relaxation coefficients the
@@ -144,12 +144,7 @@ pub fn relaxation_lengths_cambered_m(c: &MfCoefficients, fz_n: f64, gamma_rad: f
     let sigma_kappa = fz * (c.ptx1 + c.ptx2 * dfz) * (-c.ptx3 * dfz).exp() * r0 / fz0 * c.lsgkp;
     let pty2_fz0 = c.pty2 * fz0;
     let sigma_alpha = if pty2_fz0 != 0.0 {
-        c.pty1
-            * (2.0 * (fz / pty2_fz0).atan()).sin()
-            * (1.0 - c.pky3 * gamma.abs())
-            * r0
-            * c.lfzo
-            * c.lsgal
+        c.pty1 * sin_2atan(fz / pty2_fz0) * (1.0 - c.pky3 * gamma.abs()) * r0 * c.lfzo * c.lsgal
     } else {
         // PTY2 = 0 is the limit "maximum at zero load": sin(2 atan(inf)) = 0.
         0.0
