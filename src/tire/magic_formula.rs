@@ -311,8 +311,9 @@ fn clamped_shift_scale(shift_scale: f64) -> f64 {
 /// The combined-slip formula at a fixed load, slip angle, camber and shift scale, with
 /// everything worked out that does not depend on the slip ratio kappa: the longitudinal curve's
 /// shape, the lateral curve and Fy0, the lateral weighting's shape and normaliser (4.E60) and
-/// DVyk (4.E67). A tick asks for the forces at up to three slip ratios of one wheel at the same
-/// slip angle (the driveline's prediction, its slope, the commit), so this part is done once.
+/// DVyk (4.E67). A tick asks for the forces at two slip ratios of one wheel at the same slip
+/// angle (the driveline's prediction with its slope, [`Self::fx_and_slope`], then the commit),
+/// so this part is done once.
 /// [`Self::forces`] gives [`combined_forces_scaled`] bit for bit (that function is this one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AtSlipAngle {
