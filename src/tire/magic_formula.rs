@@ -80,6 +80,40 @@ impl Curve {
         let bx = self.b * x;
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
     }
+
+    /// `(self.eval(slip), dy/dslip)`, the value the same bit for bit (the same sine of the same
+    /// angle), the slope from the same two arctangents: with `u = B x - E (B x - atan(B x))`,
+    /// `dy/dx = D C cos(C atan u) / (1 + u^2) * B (1 - E + E / (1 + (B x)^2))`, E held at its
+    /// value on this side of `x = 0` (where PEX4 may make it jump).
+    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
+        let x = slip + self.sh;
+        let bx = self.b * x;
+        let u = bx - self.e * (bx - bx.atan());
+        let angle = self.c * u.atan();
+        let du_dx = self.b * (1.0 - self.e + self.e / (1.0 + bx * bx));
+        (
+            self.d * angle.sin() + self.sv,
+            self.d * self.c * angle.cos() / (1.0 + u * u) * du_dx,
+        )
+    }
+}
+
+/// `cos(atan x)` as `1 / sqrt(1 + x^2)`: the same function (cos(atan x) = 1 / sqrt(1 + x^2) for
+/// every real x), one square root instead of an arctangent and a cosine. It may differ from the
+/// two-call form in the last bit; no libm call is approximated.
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
+/// `sin(2 atan x)` as `2 x / (1 + x^2)`: the same function (the double-angle formula with
+/// tan(atan x) = x), no transcendental call. It may differ from the two-call form in the last
+/// bit. An infinite `x` is sin(+-pi), a zero (the quotient would be inf / inf).
+pub(crate) fn sin_2atan(x: f64) -> f64 {
+    if x.is_infinite() {
+        0.0
+    } else {
+        2.0 * x / (1.0 + x * x)
+    }
 }
 
 /// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
@@ -206,7 +240,7 @@ fn lateral_curve(
             .min(1.0); // (4.E24)
     let ky = c.pky1
         * fz0
-        * (2.0 * (fz_n / nonzero(c.pky2 * fz0)).atan()).sin()
+        * sin_2atan(fz_n / nonzero(c.pky2 * fz0))
         * (1.0 - c.pky3 * gamma_rad.abs())
         * c.lky; // (4.E25)
     let by = ky / nonzero(cy * dy); // (4.E26)
@@ -229,8 +263,30 @@ fn lateral_curve(
 
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the combined-slip weighting kernel.
 fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
+    (c * kernel_argument(b * x, e).atan()).cos()
+}
+
+/// `B x - E (B x - atan(B x))` from `bx = B x`. With `E = 0` (REX1 = REX2 = 0 or REY1 = REY2 =
+/// 0: the default set and Pacejka's 205/60R15 file) the curvature term is `0 * finite`, a zero,
+/// and `bx - 0` is `bx`: skipping it and its arctangent gives the same number bit for bit (a
+/// zero's sign may differ, and the kernel's cosine is even). A non-finite `bx` keeps the full
+/// form, whose `0 * inf` is the NaN it always was.
+fn kernel_argument(bx: f64, e: f64) -> f64 {
+    if e == 0.0 && bx.is_finite() {
+        bx
+    } else {
+        bx - e * (bx - bx.atan())
+    }
+}
+
+/// `(weighting_kernel(b, c, e, x), d/db of it)`, the value the same bit for bit: with `v = B x -
+/// E (B x - atan(B x))`, `d/db = -C sin(C atan v) / (1 + v^2) * x (1 - E + E / (1 + (B x)^2))`.
+fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
     let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    let v = kernel_argument(bx, e);
+    let angle = c * v.atan();
+    let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
+    (angle.cos(), -c * angle.sin() / (1.0 + v * v) * dv_db)
 }
 
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
@@ -255,15 +311,15 @@ fn clamped_shift_scale(shift_scale: f64) -> f64 {
 /// The combined-slip formula at a fixed load, slip angle, camber and shift scale, with
 /// everything worked out that does not depend on the slip ratio kappa: the longitudinal curve's
 /// shape, the lateral curve and Fy0, the lateral weighting's shape and normaliser (4.E60) and
-/// DVyk (4.E67). A tick asks for the forces at up to three slip ratios of one wheel at the same
-/// slip angle (the driveline's prediction, its slope, the commit), so this part is done once.
+/// DVyk (4.E67). A tick asks for the forces at two slip ratios of one wheel at the same slip
+/// angle (the driveline's prediction with its slope, [`Self::fx_and_slope`], then the commit),
+/// so this part is done once.
 /// [`Self::forces`] gives [`combined_forces_scaled`] bit for bit (that function is this one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AtSlipAngle {
     /// Load, slip angle and camber are usable (else every force is 0).
     usable: bool,
     fz_n: f64,
-    alpha_rad: f64,
     fx_shape: LongitudinalShape,
     // Gxa, (4.E51)-(4.E57), but its kappa-dependent Bxa (4.E54)
     rbx1: f64,
@@ -274,7 +330,6 @@ pub(crate) struct AtSlipAngle {
     cxa: f64,
     exa: f64,
     // Fy0 and Gyk, (4.E19)-(4.E28) and (4.E58)-(4.E67)
-    fy_curve: Curve,
     ky_n_per_rad: f64,
     fy0_n: f64,
     mu_y: f64,
@@ -310,17 +365,16 @@ impl AtSlipAngle {
         let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
         let mu_y = fy_curve.d / fz_n;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
-        let byk = c.rby1 * (c.rby2 * (alpha_rad - c.rby3)).atan().cos() * c.lyka; // (4.E62)
+        let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
         let cyk = c.rcy1; // (4.E63)
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
         let dvyk = mu_y
             * fz_n
             * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
-            * (c.rvy4 * alpha_rad).atan().cos(); // (4.E67)
+            * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
         Self {
             usable,
             fz_n,
-            alpha_rad,
             fx_shape,
             rbx1: c.rbx1,
             rbx2: c.rbx2,
@@ -329,7 +383,6 @@ impl AtSlipAngle {
             alpha_s: alpha_rad + shxa,             // (4.E53)
             cxa: c.rcx1,                           // (4.E55)
             exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
-            fy_curve,
             ky_n_per_rad: ky,
             fy0_n: fy0,
             mu_y,
@@ -350,12 +403,40 @@ impl AtSlipAngle {
     fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
         let fx_curve = self.fx_shape.curve(kappa);
         let fx0 = fx_curve.eval(kappa); // (4.E9)
-        let bxa = self.rbx1 * (self.rbx2 * kappa).atan().cos() * self.lxal; // (4.E54)
+        let bxa = self.rbx1 * cos_atan(self.rbx2 * kappa) * self.lxal; // (4.E54)
         let gxa = normalised(
             weighting_kernel(bxa, self.cxa, self.exa, self.alpha_s),
             weighting_kernel(bxa, self.cxa, self.exa, self.shxa), // (4.E52)
         ); // (4.E51)
         (gxa * fx0, fx_curve, fx0, gxa) // (4.E50)
+    }
+
+    /// `(self.fx_n(kappa), dFx/dkappa)`: the force the same bit for bit, the slope in closed
+    /// form, the derivative of (4.E50) `Fx = Gxa Fx0` through Fx0 (4.E9) and through Gxa's
+    /// kappa-dependent Bxa (4.E54): with `z = RBX2 kappa`, `Bxa = RBX1 LXAL / sqrt(1 + z^2)`,
+    /// `dBxa/dkappa = -RBX1 LXAL RBX2 z / (1 + z^2)^(3/2)`, and `Gxa = k(alpha_s) / k(SHxa)`
+    /// (4.E51, 4.E52), `dGxa/dBxa = (k'(alpha_s) - Gxa k'(SHxa)) / k(SHxa)`. Ex, Exa and the
+    /// shifts do not depend on kappa (Ex only jumps with the sign of `kappa + SHx`, and is taken
+    /// on this side). It replaces a one-sided difference that evaluated Fx a second time.
+    pub(crate) fn fx_and_slope(&self, kappa: f64) -> (f64, f64) {
+        if !self.usable || !kappa.is_finite() {
+            return (0.0, 0.0);
+        }
+        let (fx0, dfx0) = self.fx_shape.curve(kappa).eval_with_slope(kappa); // (4.E9)
+        let z = self.rbx2 * kappa;
+        let q = cos_atan(z);
+        let bxa = self.rbx1 * q * self.lxal; // (4.E54)
+        let dbxa = -self.rbx1 * self.lxal * self.rbx2 * z * q * q * q;
+        let (kn, dkn) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.alpha_s);
+        let (kd, dkd) = weighting_kernel_with_db(bxa, self.cxa, self.exa, self.shxa); // (4.E52)
+        let gxa = normalised(kn, kd); // (4.E51)
+        // `normalised` leaves a vanishing normaliser out; so does its derivative
+        let dgxa_dbxa = if kd.abs() > TINY {
+            (dkn - gxa * dkd) / kd
+        } else {
+            dkn
+        };
+        (gxa * fx0, dgxa_dbxa * dbxa * fx0 + gxa * dfx0) // (4.E50)
     }
 
     /// `self.forces(kappa).fx_n` alone, the same number bit for bit, without the lateral half.
