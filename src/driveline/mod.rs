@@ -8,6 +8,7 @@ mod configs;
 mod friction;
 mod gearsets;
 mod layouts;
+mod lu;
 mod network;
 mod params;
 mod solve;

@@ -22,6 +22,10 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::friction::SlipState;
+use super::lu::{
+    STRUCTURED_MAX_DIM, amax, for_each_bit, lu_factor_dense, lu_factor_structured, lu_solve,
+    residual_amax, residual_amax_structured, row_bit,
+};
 use super::network::Network;
 
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
@@ -105,8 +109,15 @@ struct KktBuffers {
     lu: Vec<f64>,
     /// The row swaps of the partial pivoting, in the order they were made.
     swaps: Vec<(usize, usize)>,
-    /// The rows of one LU column's nonzero multipliers.
+    /// The rows of one LU column's nonzero multipliers (the dense port's buffer).
     nonzero_rows: Vec<usize>,
+    /// Which entries of `k` the assembly wrote (one row mask per column, see the `lu` module);
+    /// empty when `dim > STRUCTURED_MAX_DIM` (then the dense port runs).
+    pattern: Vec<u64>,
+    /// `pattern` grown by the LU's fill-in.
+    lu_pattern: Vec<u64>,
+    /// Solve with the dense port only (no pattern): the tests' oracle for the structured LU.
+    dense_only: bool,
     /// The solution, then `K x` for the residual check.
     x: Vec<f64>,
     kx: Vec<f64>,
@@ -128,6 +139,10 @@ impl KktBuffers {
         self.swaps.reserve(max_dim);
         self.nonzero_rows.clear();
         self.nonzero_rows.reserve(max_dim);
+        for v in [&mut self.pattern, &mut self.lu_pattern] {
+            v.clear();
+            v.reserve(max_dim);
+        }
     }
 }
 
@@ -455,18 +470,31 @@ impl Network {
         buf.clear_for(max_dim);
         buf.k.resize(dim * dim, 0.0);
         buf.rhs.resize(dim, 0.0);
+        let structured = dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
+        if structured {
+            buf.pattern.resize(dim, 0);
+        }
         // column-major, as nalgebra stores it: entry (row, col) at row + col * dim
         let k = &mut buf.k;
         let rhs = &mut buf.rhs;
+        // every entry written is recorded in the pattern (a no-op slice when not structured)
+        let pattern = &mut buf.pattern[..];
         for i in 0..n {
             k[i + i * dim] = self.shafts[i].inertia_kgm2 - dt_s * loads[i].slope_nm_per_radps;
             rhs[i] = loads[i].torque_nm;
+            if structured {
+                pattern[i] |= row_bit(i);
+            }
         }
         let mut add_row = |r: usize, terms: &mut dyn Iterator<Item = (usize, f64)>| {
             let mut gw = 0.0;
             for (shaft, coeff) in terms {
                 k[(n + r) + shaft * dim] += coeff;
                 k[shaft + (n + r) * dim] += coeff;
+                if structured {
+                    pattern[shaft] |= row_bit(n + r);
+                    pattern[n + r] |= row_bit(shaft);
+                }
                 gw += coeff * w[shaft];
             }
             rhs[n + r] = -projection * gw / dt_s;
@@ -515,20 +543,49 @@ const SVD_MAX_ITERATIONS: usize = 1000;
 /// bit for bit, which `lu_matches_nalgebra_bit_for_bit` checks): a solve allocates nothing. The
 /// SVD fallback is rare and uses nalgebra directly.
 fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize) -> bool {
-    if !(buf.k.iter().all(|v| v.is_finite()) && buf.rhs.iter().all(|v| v.is_finite())) {
+    let structured = buf.pattern.len() == dim && dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
+    // Outside the pattern every entry is +0: only the written ones need the check.
+    let k_finite = if structured {
+        let mut finite = true;
+        for (c, &rows) in buf.pattern.iter().enumerate() {
+            let col = &buf.k[c * dim..(c + 1) * dim];
+            for_each_bit(rows, |r| finite &= col[r].is_finite());
+        }
+        finite
+    } else {
+        buf.k.iter().all(|v| v.is_finite())
+    };
+    if !(k_finite && buf.rhs.iter().all(|v| v.is_finite())) {
         return false;
     }
     let tolerance = KKT_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
     buf.lu.clear();
     buf.lu.extend_from_slice(&buf.k);
-    lu_factor(&mut buf.lu, dim, &mut buf.swaps, &mut buf.nonzero_rows);
+    if structured {
+        buf.lu_pattern.clear();
+        buf.lu_pattern.extend_from_slice(&buf.pattern);
+        lu_factor_structured(
+            &mut buf.lu,
+            &buf.k,
+            dim,
+            &mut buf.lu_pattern,
+            &mut buf.swaps,
+            &mut buf.nonzero_rows,
+        );
+    } else {
+        lu_factor_dense(&mut buf.lu, dim, &mut buf.swaps, &mut buf.nonzero_rows);
+    }
     buf.x.clear();
     buf.x.extend_from_slice(&buf.rhs);
-    if lu_solve(&buf.lu, dim, &buf.swaps, &mut buf.x)
-        && buf.x.iter().all(|v| v.is_finite())
-        && residual_amax(&buf.k, dim, &buf.x, &buf.rhs, &mut buf.kx) <= tolerance
-    {
-        return true;
+    if lu_solve(&buf.lu, dim, &buf.swaps, &mut buf.x) && buf.x.iter().all(|v| v.is_finite()) {
+        let residual = if structured {
+            residual_amax_structured(&buf.k, dim, &buf.pattern, &buf.x, &buf.rhs, &mut buf.kx)
+        } else {
+            residual_amax(&buf.k, dim, &buf.x, &buf.rhs, &mut buf.kx)
+        };
+        if residual <= tolerance {
+            return true;
+        }
     }
     let k = DMatrix::from_column_slice(dim, dim, &buf.k);
     let rhs = DVector::from_column_slice(&buf.rhs);
@@ -550,225 +607,38 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize) -> bool {
     }
 }
 
-/// Largest absolute entry (nalgebra's `amax`: 0 for an empty slice).
-fn amax(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |a: f64, b| a.max(b.abs()))
-}
-
-/// `|K x - rhs|_inf`, with `K x` summed column by column as nalgebra's `gemv` does (`y = K[.,0]
-/// x0`, then `y = K[.,j] xj + y`; `y += p` here is the same sum, IEEE addition commutes exactly,
-/// as in the LU below, where nalgebra's `axpy` computes `-p l + y`).
-fn residual_amax(k: &[f64], dim: usize, x: &[f64], rhs: &[f64], kx: &mut Vec<f64>) -> f64 {
-    kx.clear();
-    kx.extend((0..dim).map(|i| k[i] * x[0]));
-    for (j, &xj) in x.iter().enumerate().skip(1) {
-        let col = &k[j * dim..(j + 1) * dim];
-        for (y, &kij) in kx.iter_mut().zip(col) {
-            *y += kij * xj;
-        }
-    }
-    kx.iter()
-        .zip(rhs)
-        .fold(0.0, |a: f64, (&y, &r)| a.max((y - r).abs()))
-}
-
-/// In-place LU factorisation with partial (row) pivoting of the column-major `dim x dim` matrix
-/// `a`: nalgebra 0.34's `LU::new` (Doolittle, the pivot the first entry of largest magnitude at
-/// or below the diagonal; a column with none is skipped). `swaps` receives the row swaps;
-/// `nonzero_rows` is a buffer.
-fn lu_factor(
-    a: &mut [f64],
-    dim: usize,
-    swaps: &mut Vec<(usize, usize)>,
-    nonzero_rows: &mut Vec<usize>,
-) {
-    swaps.clear();
-    for i in 0..dim {
-        let mut piv = i;
-        let mut best = a[i + i * dim].abs();
-        for r in i + 1..dim {
-            let v = a[r + i * dim].abs();
-            if v > best {
-                best = v;
-                piv = r;
-            }
-        }
-        let diag = a[piv + i * dim];
-        if diag == 0.0 {
-            continue;
-        }
-        if piv != i {
-            swaps.push((i, piv));
-            // the rows swap in every column: those left of i here, i and right of it below
-            for c in 0..=i {
-                a.swap(i + c * dim, piv + c * dim);
-            }
-        }
-        let inv_diag = 1.0 / diag;
-        for r in i + 1..dim {
-            a[r + i * dim] *= inv_diag;
-        }
-        // Skipped updates, the same bit for bit: `-pivot l` with a zero `l` (or a zero pivot) is a
-        // signed zero, and `y + (+-0) = y` for every `y` but -0, which the entries below the
-        // diagonal here never are (they start as +0 or nonzero and only ever get sums). The
-        // product is a signed zero only while the other factor is finite (zero times infinity is
-        // NaN), hence the two checks. KKT systems are mostly zeros: this skips most of the work.
-        let col_i = &a[i * dim..(i + 1) * dim];
-        let multipliers_finite = col_i[i + 1..].iter().all(|l| l.is_finite());
-        nonzero_rows.clear();
-        nonzero_rows.extend((i + 1..dim).filter(|&r| col_i[r] != 0.0));
-        for c in i + 1..dim {
-            // column i (the multipliers) is read while column c is updated: split, so the loop
-            // runs on slices without index checks
-            let (left, right) = a.split_at_mut(c * dim);
-            let col_i = &left[i * dim..(i + 1) * dim];
-            let col_c = &mut right[..dim];
-            if piv != i {
-                col_c.swap(i, piv);
-            }
-            let pivot = col_c[i];
-            if pivot == 0.0 && multipliers_finite {
-                continue;
-            }
-            if pivot.is_finite() {
-                for &r in nonzero_rows.iter() {
-                    col_c[r] += -pivot * col_i[r];
-                }
-            } else {
-                for (y, &l) in col_c[i + 1..].iter_mut().zip(&col_i[i + 1..]) {
-                    *y += -pivot * l;
-                }
-            }
-        }
-    }
-}
-
-/// Solves `A x = b` in place from the factors of [`lu_factor`], as nalgebra's `LU::solve_mut`:
-/// the row swaps, forward substitution with the unit lower factor, back substitution with the
-/// upper one. `false` when a diagonal entry of U is zero (singular).
-fn lu_solve(lu: &[f64], dim: usize, swaps: &[(usize, usize)], b: &mut [f64]) -> bool {
-    for &(i, piv) in swaps {
-        b.swap(i, piv);
-    }
-    for i in 0..dim.saturating_sub(1) {
-        let coeff = b[i] / 1.0;
-        let col = &lu[i * dim..(i + 1) * dim];
-        for (y, &l) in b[i + 1..dim].iter_mut().zip(&col[i + 1..]) {
-            *y += -coeff * l;
-        }
-    }
-    for i in (0..dim).rev() {
-        let col = &lu[i * dim..(i + 1) * dim];
-        let diag = col[i];
-        if diag == 0.0 {
-            return false;
-        }
-        let coeff = b[i] / diag;
-        b[i] = coeff;
-        for (y, &u) in b[..i].iter_mut().zip(&col[..i]) {
-            *y += -coeff * u;
-        }
-    }
-    true
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A small deterministic generator (SplitMix64), so the matrices are the same on every run.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next_f64(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
+impl Network {
+    /// Makes every later step of this network solve with the dense LU port alone, as the code
+    /// did before the structured LU: the oracle the structured solve is compared with.
+    pub(super) fn use_dense_lu_only(&mut self) {
+        self.scratch.kkt.dense_only = true;
     }
 
-    /// A KKT-shaped system `[M, G^T; G, 0]` of `n` shafts and `m` rows, with entries of mixed
-    /// magnitude (inertias 1e-3..1e1, gear coefficients about 1) and zeros where a row does not
-    /// touch a shaft, so pivoting happens as in the driveline's systems.
-    fn kkt(rng: &mut Rng, n: usize, m: usize) -> (Vec<f64>, Vec<f64>) {
-        let dim = n + m;
-        let mut k = vec![0.0; dim * dim];
-        for i in 0..n {
-            k[i + i * dim] = 10f64.powf(2.0 * rng.next_f64() - 1.0);
-        }
-        for r in 0..m {
-            for s in 0..n {
-                if rng.next_f64() > 0.3 {
-                    let c = 3.0 * rng.next_f64();
-                    k[(n + r) + s * dim] = c;
-                    k[s + (n + r) * dim] = c;
-                }
-            }
-        }
-        let rhs = (0..dim).map(|_| 500.0 * rng.next_f64()).collect();
-        (k, rhs)
-    }
-
-    /// The LU port must reproduce nalgebra's `DMatrix::lu().solve()` bit for bit (the reference
-    /// replays depend on it), and the residual nalgebra's `(&k * x - &rhs).amax()`: on regular
-    /// and on singular KKT systems of the driveline's sizes.
-    #[test]
-    fn lu_matches_nalgebra_bit_for_bit() {
-        let mut rng = Rng(12);
-        let mut compared = 0;
-        let mut singular = 0;
-        for case in 0..400 {
-            let n = 2 + case % 9;
-            let m = case % (n + 1);
-            let (mut k, rhs) = kkt(&mut rng, n, m);
-            if case % 5 == 0 && m >= 2 {
-                // a redundant row: the system is singular, as with every brake of a TVD locked
-                let dim = n + m;
-                for s in 0..n {
-                    let c = k[n + s * dim];
-                    k[(n + 1) + s * dim] = c;
-                    k[s + (n + 1) * dim] = c;
-                }
-            }
-            let dim = n + m;
-            let km = DMatrix::from_column_slice(dim, dim, &k);
-            let rm = DVector::from_column_slice(&rhs);
-            let theirs = km.clone().lu().solve(&rm);
-            let mut lu = k.clone();
-            let mut swaps = Vec::new();
-            lu_factor(&mut lu, dim, &mut swaps, &mut Vec::new());
-            let mut ours = rhs.clone();
-            let solved = lu_solve(&lu, dim, &swaps, &mut ours);
-            match theirs {
-                Some(x) => {
-                    assert!(solved, "case {case}: nalgebra solved it, the port did not");
-                    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(&ours), bits(x.as_slice()), "case {case}");
-                    let mut kx = Vec::new();
-                    let r = residual_amax(&k, dim, &ours, &rhs, &mut kx);
-                    assert_eq!(
-                        r.to_bits(),
-                        (&km * &x - &rm).amax().to_bits(),
-                        "case {case}"
-                    );
-                    assert_eq!(amax(&rhs).to_bits(), rm.amax().to_bits());
-                    compared += 1;
-                }
-                None => {
-                    assert!(
-                        !solved,
-                        "case {case}: the port solved what nalgebra could not"
-                    );
-                    singular += 1;
-                }
-            }
-        }
-        assert!(
-            compared >= 250 && singular > 0,
-            "{compared} solved, {singular} singular"
-        );
+    /// One KKT solve (`[accel; multipliers]`, and whether it failed) of the speeds `w` under
+    /// `loads` with the elements `stuck` held, into the network's own reused buffers, by the
+    /// structured LU or, with `dense`, the dense port alone.
+    pub(super) fn kkt_solution(
+        &mut self,
+        w: &[f64],
+        loads: &[LinearLoad],
+        stuck: &[usize],
+        dt_s: f64,
+        dense: bool,
+    ) -> (Vec<f64>, bool) {
+        let mut s = std::mem::take(&mut self.scratch);
+        s.kkt.dense_only = dense;
+        self.solve_kkt(&mut s.kkt, &mut s.sol, w, loads, stuck, dt_s, 1.0);
+        let x = s
+            .sol
+            .accel
+            .iter()
+            .chain(&s.sol.multipliers)
+            .copied()
+            .collect();
+        let failed = s.sol.failed;
+        s.kkt.dense_only = false;
+        self.scratch = s;
+        (x, failed)
     }
 }

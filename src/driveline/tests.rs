@@ -688,3 +688,133 @@ pub(crate) fn step_with_wheels_held(d: &mut Driveline) -> StepReport {
     }
     d.last_step.clone()
 }
+
+/// Every driveline as the car builds it: the powertrain on the carrier behind a massless
+/// propshaft (final drive 3.9), and the two front wheels as shafts no row touches.
+fn every_driveline_as_in_the_car() -> Vec<Driveline> {
+    every_driveline()
+        .into_iter()
+        .map(|d| {
+            let mut d = d.with_powertrain(1.0, 3.9).unwrap();
+            d.add_free_shaft("fl", PAPER_WHEEL_INERTIA_KGM2).unwrap();
+            d.add_free_shaft("fr", PAPER_WHEEL_INERTIA_KGM2).unwrap();
+            d
+        })
+        .collect()
+}
+
+/// The structured LU's KKT solution equals the dense LU port's (the solver as it was, itself
+/// nalgebra's LU bit for bit) exactly, to the last bit (tolerance 0), for every driveline, every
+/// stuck set of its actuators (open or sliding elements differ only in the load vector) and loads
+/// from standstill to speed, with tire-like slopes. The all-stuck TVDs are singular, so the SVD
+/// fallback is compared too.
+#[test]
+fn the_structured_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_set() {
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    let mut compared = 0;
+    for mut d in every_driveline_as_in_the_car() {
+        let n = d.network.shaft_count();
+        let elements = d.network.friction.len();
+        for (case, w_in) in [0.0, 3.0, 40.0, 150.0].into_iter().enumerate() {
+            d.set_rolling_speed(w_in);
+            let w = d.speeds_radps.clone();
+            let mut loads = vec![LinearLoad::default(); n];
+            loads[d.drive.0] = LinearLoad::constant(80.0 * case as f64);
+            for (j, wh) in d.wheels.into_iter().enumerate() {
+                loads[wh.0] = LinearLoad {
+                    torque_nm: -30.0 - (5.0 + j as f64) * w[wh.0],
+                    slope_nm_per_radps: -2e3 * case as f64,
+                };
+            }
+            for set in 0..1usize << elements {
+                let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
+                let dense = d.network.kkt_solution(&w, &loads, &stuck, 5e-3, true);
+                let structured = d.network.kkt_solution(&w, &loads, &stuck, 5e-3, false);
+                assert_eq!(structured.1, dense.1, "{} {stuck:?}: failed", d.kind());
+                assert!(!dense.1, "{} {stuck:?}: no solution", d.kind());
+                assert_eq!(
+                    bits(&structured.0),
+                    bits(&dense.0),
+                    "{} at {w_in} rad/s, stuck {stuck:?}: {:?} vs {:?}",
+                    d.kind(),
+                    structured.0,
+                    dense.0
+                );
+                compared += 1;
+            }
+        }
+    }
+    // 5 drivelines x 4 speeds; SA and OD one stuck set each, the three TVDs four
+    assert_eq!(compared, 4 * (1 + 1 + 4 * 3));
+}
+
+/// The structure a solve works on (which entries of the KKT matrix can be nonzero) depends on
+/// the stuck set, which changes within a step and from step to step, while the buffers holding it
+/// are reused. Stepped in lockstep with a copy that solves by the dense LU alone, through every
+/// driveline's brakes and clutches opening, slipping, locking and breaking away, every step's
+/// speeds and report must agree bit for bit; the scenario is checked to change the stuck set, in
+/// both directions, many times.
+#[test]
+fn reused_solver_buffers_follow_every_change_of_the_stuck_set() {
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    for mut d in every_driveline_as_in_the_car() {
+        let mut oracle = d.clone();
+        oracle.network.use_dense_lu_only();
+        d.set_rolling_speed(5.0);
+        oracle.set_rolling_speed(5.0);
+        let n = d.network.shaft_count();
+        let (mut grew, mut shrank) = (0, 0);
+        let mut last_stuck = 0;
+        for k in 0..3000 {
+            let t = k as f64 * 5e-3;
+            // pulses of brake force that lock an actuator at low slip and let it go again
+            let f0 = if (t * 2.0).fract() < 0.5 { 9000.0 } else { 0.0 };
+            let f1 = if (t * 1.3).fract() < 0.3 { 6000.0 } else { 0.0 };
+            for c in [&mut d, &mut oracle] {
+                c.set_actuator_force(0, f0);
+                c.set_actuator_force(1, f1);
+            }
+            let mut loads = vec![LinearLoad::default(); n];
+            loads[d.drive.0] = LinearLoad::constant(60.0 * (t * 0.7).sin());
+            for (j, wh) in d.wheels.into_iter().enumerate() {
+                // tire-like: drag growing with speed, a steep slope, a side-to-side difference
+                let w = d.speeds_radps[wh.0];
+                loads[wh.0] = LinearLoad {
+                    torque_nm: -(20.0 + 10.0 * j as f64) * w.signum() - 2.0 * w,
+                    slope_nm_per_radps: -300.0,
+                };
+            }
+            let r = d.step(&loads, 5e-3).clone();
+            let o = oracle.step(&loads, 5e-3).clone();
+            assert_eq!(
+                bits(&d.speeds_radps),
+                bits(&oracle.speeds_radps),
+                "{} t={t}",
+                d.kind()
+            );
+            assert_eq!(bits(&r.accel), bits(&o.accel));
+            assert_eq!(bits(&r.constraint_forces), bits(&o.constraint_forces));
+            assert_eq!(bits(&r.friction_power_w), bits(&o.friction_power_w));
+            assert_eq!(
+                (r.friction_passes, r.unsettled, r.solve_failed),
+                (o.friction_passes, o.unsettled, o.solve_failed)
+            );
+            let stuck = d
+                .network
+                .friction
+                .iter()
+                .filter(|f| f.state == SlipState::Stuck)
+                .count();
+            grew += usize::from(stuck > last_stuck);
+            shrank += usize::from(stuck < last_stuck);
+            last_stuck = stuck;
+        }
+        if d.kind().has_actuators() {
+            assert!(
+                grew >= 10 && shrank >= 10,
+                "{}: the stuck set grew {grew} and shrank {shrank} times",
+                d.kind()
+            );
+        }
+    }
+}
