@@ -32,6 +32,7 @@
 pub(super) const STRUCTURED_MAX_DIM: usize = 64;
 
 /// The bit of row `r` in a column's pattern.
+#[inline]
 pub(super) fn row_bit(r: usize) -> u64 {
     1u64 << r
 }
@@ -42,6 +43,7 @@ fn rows_below(i: usize) -> u64 {
 }
 
 /// Calls `f(r)` for every set bit `r` of `bits`, in increasing order.
+#[inline]
 pub(super) fn for_each_bit(mut bits: u64, mut f: impl FnMut(usize)) {
     while bits != 0 {
         f(bits.trailing_zeros() as usize);
@@ -79,6 +81,8 @@ pub(super) fn lu_factor_structured(
 
 /// The elimination of [`lu_factor_structured`]; `false` (factors unfinished) on a non-finite
 /// multiplier or pivot.
+// `c` indexes both the pattern and the column offset into `a`, as in the dense port
+#[allow(clippy::needless_range_loop)]
 fn lu_factor_on_pattern(
     a: &mut [f64],
     dim: usize,

@@ -11,6 +11,7 @@ mod layouts;
 mod lu;
 mod network;
 mod params;
+mod schur;
 mod solve;
 mod spec;
 mod transfer;

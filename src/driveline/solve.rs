@@ -27,6 +27,7 @@ use super::lu::{
     residual_amax, residual_amax_structured, row_bit,
 };
 use super::network::Network;
+use super::schur::{SchurBuffers, solve_reduced};
 
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -118,6 +119,12 @@ struct KktBuffers {
     lu_pattern: Vec<u64>,
     /// Solve with the dense port only (no pattern): the tests' oracle for the structured LU.
     dense_only: bool,
+    /// Solve with the full structured LU, never the reduced system: the tests' oracle for it.
+    full_only: bool,
+    /// The reduced (Schur complement) system.
+    schur: SchurBuffers,
+    /// The last solve's answer came from the reduced system (for the tests).
+    reduced: bool,
     /// The solution, then `K x` for the residual check.
     x: Vec<f64>,
     kx: Vec<f64>,
@@ -143,6 +150,7 @@ impl KktBuffers {
             v.clear();
             v.reserve(max_dim);
         }
+        self.schur.clear_for(max_dim);
     }
 }
 
@@ -510,7 +518,7 @@ impl Network {
                 &mut a.chain(f.b.map(|b| (b.0, -1.0))),
             );
         }
-        sol.failed = !solve_symmetric_indefinite(buf, dim);
+        sol.failed = !solve_symmetric_indefinite(buf, dim, n);
         if sol.failed {
             buf.x.clear();
             buf.x.resize(dim, 0.0);
@@ -527,6 +535,14 @@ impl Network {
 /// rounding of a well-posed system of this size (1e-13 here), far below any physical torque.
 const KKT_RESIDUAL_TOLERANCE: f64 = 1e-9;
 
+/// Relative residual the reduced system's answer must meet to be taken (else the full LU
+/// solves): rounding level, about 50 ulp, so that it is as accurate as the LU's. Measured on every
+/// driveline and stuck set (test `the_reduced_kkt_solve_matches_the_dense_lu_for_every_driveline_and_stuck_set`):
+/// with no element stuck the reduced residual is 1e-16..1e-15, as the LU's; with elements stuck
+/// it can reach 1e-12..1e-11 (the stuck rows tie a 0.01 kg m^2 member to a 2.7 kg m^2 wheel and
+/// the elimination loses digits), and those cases go to the full LU.
+const REDUCED_RESIDUAL_TOLERANCE: f64 = 1e-14;
+
 /// SVD iteration cap: a few hundred sweeps converge any matrix of this size; a cap makes a
 /// pathological one fail (and be reported) instead of looping.
 const SVD_MAX_ITERATIONS: usize = 1000;
@@ -538,11 +554,14 @@ const SVD_MAX_ITERATIONS: usize = 1000;
 /// that is also inconsistent (say a massless, unconstrained shaft under a torque), which the
 /// least-squares solution does not satisfy.
 ///
-/// The first try is nalgebra's LU with partial pivoting (`DMatrix::lu().solve()`), done here on
-/// the reused buffers, operation for operation as nalgebra 0.34 does it (so results are the same
-/// bit for bit, which `lu_matches_nalgebra_bit_for_bit` checks): a solve allocates nothing. The
-/// SVD fallback is rare and uses nalgebra directly.
-fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize) -> bool {
+/// The first try is the reduced system of [`super::schur`] (the shafts with inertia eliminated;
+/// `n` is the number of shaft rows), taken when its answer meets the residual test below. The
+/// second is nalgebra's LU with partial pivoting (`DMatrix::lu().solve()`), done here on the
+/// reused buffers, operation for operation as nalgebra 0.34 does it (so results are the same bit
+/// for bit, which `lu_matches_nalgebra_bit_for_bit` checks), on the matrix's pattern
+/// (`structured_lu_matches_the_dense_port_bit_for_bit`): a solve allocates nothing. The SVD
+/// fallback is rare and uses nalgebra directly.
+fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize, n: usize) -> bool {
     let structured = buf.pattern.len() == dim && dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
     // Outside the pattern every entry is +0: only the written ones need the check.
     let k_finite = if structured {
@@ -559,6 +578,24 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize) -> bool {
         return false;
     }
     let tolerance = KKT_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
+    buf.reduced = false;
+    if structured
+        && !buf.full_only
+        && solve_reduced(
+            &buf.k,
+            &buf.rhs,
+            dim,
+            n,
+            &buf.pattern,
+            &mut buf.schur,
+            &mut buf.x,
+        )
+        && residual_amax_structured(&buf.k, dim, &buf.pattern, &buf.x, &buf.rhs, &mut buf.kx)
+            <= REDUCED_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs))
+    {
+        buf.reduced = true;
+        return true;
+    }
     buf.lu.clear();
     buf.lu.extend_from_slice(&buf.k);
     if structured {
@@ -615,19 +652,26 @@ impl Network {
         self.scratch.kkt.dense_only = true;
     }
 
+    /// Makes every later step solve by the full structured LU, never by the reduced system.
+    pub(super) fn use_full_lu_only(&mut self) {
+        self.scratch.kkt.full_only = true;
+    }
+
     /// One KKT solve (`[accel; multipliers]`, and whether it failed) of the speeds `w` under
     /// `loads` with the elements `stuck` held, into the network's own reused buffers, by the
-    /// structured LU or, with `dense`, the dense port alone.
+    /// path `how`; and whether the answer came from the reduced system.
     pub(super) fn kkt_solution(
         &mut self,
         w: &[f64],
         loads: &[LinearLoad],
         stuck: &[usize],
         dt_s: f64,
-        dense: bool,
-    ) -> (Vec<f64>, bool) {
+        how: KktPath,
+    ) -> (Vec<f64>, bool, bool) {
         let mut s = std::mem::take(&mut self.scratch);
-        s.kkt.dense_only = dense;
+        let saved = (s.kkt.dense_only, s.kkt.full_only);
+        s.kkt.dense_only = how == KktPath::DenseLu;
+        s.kkt.full_only = how == KktPath::FullLu;
         self.solve_kkt(&mut s.kkt, &mut s.sol, w, loads, stuck, dt_s, 1.0);
         let x = s
             .sol
@@ -636,9 +680,21 @@ impl Network {
             .chain(&s.sol.multipliers)
             .copied()
             .collect();
-        let failed = s.sol.failed;
-        s.kkt.dense_only = false;
+        let (failed, reduced) = (s.sol.failed, s.kkt.reduced);
+        (s.kkt.dense_only, s.kkt.full_only) = saved;
         self.scratch = s;
-        (x, failed)
+        (x, failed, reduced)
     }
+}
+
+/// Which way a test's KKT solve goes.
+#[cfg(test)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum KktPath {
+    /// As a step does: the reduced system first.
+    Default,
+    /// The full structured LU.
+    FullLu,
+    /// The dense LU port (the solver as it was).
+    DenseLu,
 }

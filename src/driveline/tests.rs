@@ -7,7 +7,7 @@ use super::friction::{FrictionElement, FrictionLaw, SlipState};
 use super::gearsets::RavRatios;
 use super::layouts::{Driveline, DrivelineKind};
 use super::network::{Constraint, Network};
-use super::solve::{LinearLoad, StepReport};
+use super::solve::{KktPath, LinearLoad, StepReport};
 use super::spec::{
     DrivelineSpec, OpenDiffParams, PAPER_WHEEL_INERTIA_KGM2, RavTvdParams, StcTvdParams,
 };
@@ -703,13 +703,14 @@ fn every_driveline_as_in_the_car() -> Vec<Driveline> {
         .collect()
 }
 
-/// The structured LU's KKT solution equals the dense LU port's (the solver as it was, itself
+/// The structured LU's KKT solution (the full system, not the reduced one) equals the dense LU
+/// port's (the solver as it was, itself
 /// nalgebra's LU bit for bit) exactly, to the last bit (tolerance 0), for every driveline, every
 /// stuck set of its actuators (open or sliding elements differ only in the load vector) and loads
 /// from standstill to speed, with tire-like slopes. The all-stuck TVDs are singular, so the SVD
 /// fallback is compared too.
 #[test]
-fn the_structured_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_set() {
+fn the_structured_lu_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_set() {
     let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     let mut compared = 0;
     for mut d in every_driveline_as_in_the_car() {
@@ -728,8 +729,14 @@ fn the_structured_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_se
             }
             for set in 0..1usize << elements {
                 let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
-                let dense = d.network.kkt_solution(&w, &loads, &stuck, 5e-3, true);
-                let structured = d.network.kkt_solution(&w, &loads, &stuck, 5e-3, false);
+                let dense = d
+                    .network
+                    .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+                let dense = (dense.0, dense.1);
+                let structured = d
+                    .network
+                    .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::FullLu);
+                let structured = (structured.0, structured.1);
                 assert_eq!(structured.1, dense.1, "{} {stuck:?}: failed", d.kind());
                 assert!(!dense.1, "{} {stuck:?}: no solution", d.kind());
                 assert_eq!(
@@ -750,7 +757,8 @@ fn the_structured_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_se
 
 /// The structure a solve works on (which entries of the KKT matrix can be nonzero) depends on
 /// the stuck set, which changes within a step and from step to step, while the buffers holding it
-/// are reused. Stepped in lockstep with a copy that solves by the dense LU alone, through every
+/// are reused. Stepped by the full structured LU in lockstep with a copy that solves by the dense
+/// LU alone, through every
 /// driveline's brakes and clutches opening, slipping, locking and breaking away, every step's
 /// speeds and report must agree bit for bit; the scenario is checked to change the stuck set, in
 /// both directions, many times.
@@ -758,6 +766,7 @@ fn the_structured_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_se
 fn reused_solver_buffers_follow_every_change_of_the_stuck_set() {
     let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     for mut d in every_driveline_as_in_the_car() {
+        d.network.use_full_lu_only();
         let mut oracle = d.clone();
         oracle.network.use_dense_lu_only();
         d.set_rolling_speed(5.0);
@@ -813,6 +822,140 @@ fn reused_solver_buffers_follow_every_change_of_the_stuck_set() {
             assert!(
                 grew >= 10 && shrank >= 10,
                 "{}: the stuck set grew {grew} and shrank {shrank} times",
+                d.kind()
+            );
+        }
+    }
+}
+
+/// How far the reduced (Schur complement) solve may be from the dense LU: relative to the
+/// largest entry of the solution, 1e-11. The two differ by rounding alone, a few 1e-16 per
+/// operation over some tens of operations on entries of similar size (inertias 0.01..3 kg m^2,
+/// gear coefficients 0.03..4); 1e-11 leaves room for the conditioning of the all-stuck cases
+/// and is far below anything physical (1e-11 of a 1000 N m torque).
+const REDUCED_SOLVE_TOLERANCE: f64 = 1e-11;
+
+/// Whether `x` agrees with the oracle `y` to [`REDUCED_SOLVE_TOLERANCE`]; the largest
+/// relative difference.
+fn relative_gap(x: &[f64], y: &[f64]) -> f64 {
+    let scale = y.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+    x.iter()
+        .zip(y)
+        .fold(0.0_f64, |a, (p, q)| a.max((p - q).abs() / scale))
+}
+
+/// The reduced solve (the shafts with inertia eliminated, what a step tries first) agrees with
+/// the dense LU for every driveline as the car builds it, every stuck set and loads from
+/// standstill to speed, to [`REDUCED_SOLVE_TOLERANCE`]; and it is the reduced system that
+/// answered whenever nothing is stuck (with elements stuck its residual may miss the rounding
+/// level it must meet, and the full LU answers).
+#[test]
+fn the_reduced_kkt_solve_matches_the_dense_lu_for_every_driveline_and_stuck_set() {
+    let (mut reduced_count, mut fallback_count, mut worst) = (0, 0, 0.0_f64);
+    for mut d in every_driveline_as_in_the_car() {
+        let n = d.network.shaft_count();
+        let elements = d.network.friction.len();
+        for (case, w_in) in [0.0, 3.0, 40.0, 150.0].into_iter().enumerate() {
+            d.set_rolling_speed(w_in);
+            let w = d.speeds_radps.clone();
+            let mut loads = vec![LinearLoad::default(); n];
+            loads[d.drive.0] = LinearLoad::constant(80.0 * case as f64 + 5.0);
+            for (j, wh) in d.wheels.into_iter().enumerate() {
+                loads[wh.0] = LinearLoad {
+                    torque_nm: -30.0 - (5.0 + j as f64) * w[wh.0],
+                    slope_nm_per_radps: -2e3 * case as f64,
+                };
+            }
+            for set in 0..1usize << elements {
+                let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
+                let (dense, dense_failed, _) =
+                    d.network
+                        .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+                let (x, failed, reduced) =
+                    d.network
+                        .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::Default);
+                assert!(!failed && !dense_failed, "{} {stuck:?}", d.kind());
+                let gap = relative_gap(&x, &dense);
+                assert!(
+                    gap <= REDUCED_SOLVE_TOLERANCE,
+                    "{} at {w_in} rad/s, stuck {stuck:?}: {gap:e}\n{x:?}\n{dense:?}",
+                    d.kind()
+                );
+                worst = worst.max(gap);
+                if reduced {
+                    reduced_count += 1;
+                } else {
+                    assert!(
+                        !stuck.is_empty(),
+                        "{} {stuck:?}: the reduced system did not answer",
+                        d.kind()
+                    );
+                    fallback_count += 1;
+                }
+            }
+        }
+    }
+    // 56 solves, 20 of them with nothing stuck, which the reduced system must answer
+    assert!(
+        reduced_count >= 20,
+        "{reduced_count} reduced, {fallback_count} fell back"
+    );
+    eprintln!("reduced {reduced_count}, fell back {fallback_count}, worst gap {worst:e}");
+}
+
+/// The reduced system's shape (how many multipliers, which rows touch which shaft) follows the
+/// stuck set, which changes within a step and from step to step while its buffers are reused.
+/// Stepping every driveline through its actuators opening, slipping, locking and breaking away,
+/// each step's first solve, by the reused buffers as a step does it, agrees with a dense LU of
+/// the same system to [`REDUCED_SOLVE_TOLERANCE`], and the reduced system answered at changes of
+/// the stuck set.
+#[test]
+fn the_reduced_solve_follows_every_change_of_the_stuck_set() {
+    for mut d in every_driveline_as_in_the_car() {
+        d.set_rolling_speed(5.0);
+        let n = d.network.shaft_count();
+        let (mut changes, mut reduced_at_a_change) = (0, 0);
+        let mut last: Vec<usize> = Vec::new();
+        for k in 0..3000 {
+            let t = k as f64 * 5e-3;
+            d.set_actuator_force(0, if (t * 2.0).fract() < 0.5 { 9000.0 } else { 0.0 });
+            d.set_actuator_force(1, if (t * 1.3).fract() < 0.3 { 6000.0 } else { 0.0 });
+            let mut loads = vec![LinearLoad::default(); n];
+            loads[d.drive.0] = LinearLoad::constant(60.0 * (t * 0.7).sin());
+            for (j, wh) in d.wheels.into_iter().enumerate() {
+                let w = d.speeds_radps[wh.0];
+                loads[wh.0] = LinearLoad {
+                    torque_nm: -(20.0 + 10.0 * j as f64) * w.signum() - 2.0 * w,
+                    slope_nm_per_radps: -300.0,
+                };
+            }
+            let stuck: Vec<usize> = (0..d.network.friction.len())
+                .filter(|&e| d.network.friction[e].state == SlipState::Stuck)
+                .collect();
+            let w = d.speeds_radps.clone();
+            let (x, _, reduced) =
+                d.network
+                    .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::Default);
+            let (dense, _, _) = d
+                .network
+                .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+            let gap = relative_gap(&x, &dense);
+            assert!(
+                gap <= REDUCED_SOLVE_TOLERANCE,
+                "{} t={t} stuck {stuck:?}: {gap:e}",
+                d.kind()
+            );
+            if stuck != last {
+                changes += 1;
+                reduced_at_a_change += usize::from(reduced);
+            }
+            last = stuck;
+            d.step(&loads, 5e-3);
+        }
+        if d.kind().has_actuators() {
+            assert!(
+                changes >= 20 && reduced_at_a_change >= 10,
+                "{}: {changes} changes of the stuck set, {reduced_at_a_change} solved reduced",
                 d.kind()
             );
         }
