@@ -18,30 +18,24 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use bevy::app::ScheduleRunnerPlugin;
-use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
-use bevy_rapier3d::prelude::*;
+use bevy_rapier3d::prelude::Velocity;
 
-use super::plugin::{SimSystems, deterministic_schedules};
-use super::restart::{PadQueryable, mark_pad_queryable};
+use super::plugin::{SimSystems, physics_tick};
+use super::restart::PadQueryable;
+use super::runner::{finish_headless, headless_base};
 use super::settings::{SimClock, SimSettings, StopAtTick};
 use super::source::timeline_step;
 use super::stop::SimStatus;
 use super::telemetry::{RunState, Telemetry, sample_tick};
 use crate::scene::Scene;
-use crate::vehicle::{self, Car, CarCommand, CarSurface, spawn_car};
+use crate::vehicle::{Car, CarCommand, CarSurface, spawn_car};
 
 /// Cars in one batch for the callers that run many scenes (the sweep, the paper's studies): the
 /// real-time factor per car measured against N (benches/batch_realtime.rs) has levelled off by
 /// here, and rapier's broad phase, which meets every pair of cars (all start at the origin) before
 /// their collision groups part them, grows as N squared beyond it.
 pub const BATCH_CARS: usize = 16;
-
-/// Virtual time handed to the app per update, as the single-car runner does (many fixed ticks per
-/// update, under `Time<Virtual>`'s 250 ms clamp).
-const CHUNK: Duration = Duration::from_millis(100);
 
 /// One car's run in a batch: what the single-car app keeps in its resources.
 #[derive(Component)]
@@ -190,70 +184,22 @@ fn actuator_names(car: &Car) -> [String; 2] {
 /// The headless app of one batch: the pad, rapier at the step, the tick's sets as
 /// [`super::SimPlugin`] orders them, and the batch's own per-car systems.
 fn batch_app(step: Duration, group: Vec<(usize, SimSettings, Car)>, slots: usize) -> App {
-    let mut app = App::new();
-    let running = 0;
-    app.add_plugins((
-        MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
-        TransformPlugin,
-    ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK))
-    .insert_resource(Time::<Fixed>::from_duration(step))
-    .insert_resource(TimestepMode::Fixed {
-        dt: step.as_secs_f64() as f32,
-        substeps: 1,
-    })
-    .add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule())
-    .insert_resource(BatchSlots {
+    let mut app = headless_base();
+    physics_tick(&mut app, step, |sets| sets);
+    app.insert_resource(BatchSlots {
         waiting: group,
         finished: (0..slots).map(|_| None).collect(),
-        running,
-    })
-    .init_resource::<PadQueryable>()
-    .configure_sets(
-        FixedUpdate,
-        (
-            SimSystems::Timeline,
-            SimSystems::Command,
-            SimSystems::CommandReady,
-            SimSystems::Vehicle,
-        )
-            .chain()
-            .before(PhysicsSet::SyncBackend),
-    )
-    .configure_sets(
-        FixedUpdate,
-        (SimSystems::Sample, SimSystems::Sampled)
-            .chain()
-            .after(PhysicsSet::Writeback),
-    )
-    .add_systems(Startup, |mut commands: Commands| {
-        vehicle::spawn_pad(&mut commands);
+        running: 0,
     })
     .add_systems(PreUpdate, spawn_cars)
     .add_systems(
         FixedUpdate,
         (
-            mark_pad_queryable
-                .after(PhysicsSet::StepSimulation)
-                .run_if(|q: Res<PadQueryable>| !q.0),
             batch_timeline.in_set(SimSystems::Timeline),
-            (
-                vehicle::suspension_rays,
-                vehicle::tires_and_driveline,
-                vehicle::apply_body_forces,
-            )
-                .chain()
-                .in_set(SimSystems::Vehicle),
             batch_sample.in_set(SimSystems::Sample),
         ),
     );
-    app.finish();
-    app.cleanup();
-    deterministic_schedules(&mut app);
-    // One thread per batch: parallel batches use the other cores.
-    for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
-        schedule.set_executor(SingleThreadedExecutor::new());
-    }
+    finish_headless(&mut app);
     app
 }
 

@@ -1,6 +1,11 @@
 //! [`SimPlugin`]: resources, rapier at the scene's step, and the tick's ordered system sets.
 
-use bevy::ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleLabel, SingleThreadedExecutor};
+use std::time::Duration;
+
+use bevy::ecs::schedule::{
+    InternedSystemSet, LogLevel, ScheduleBuildSettings, ScheduleConfigs, ScheduleLabel,
+    SingleThreadedExecutor,
+};
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -48,14 +53,8 @@ pub struct SimPlugin {
 
 impl Plugin for SimPlugin {
     fn build(&self, app: &mut App) {
-        let dt = self.settings.dt_s();
-        app.insert_resource(Time::<Fixed>::from_duration(self.settings.step))
-            .insert_resource(TimestepMode::Fixed {
-                dt: dt as f32,
-                substeps: 1,
-            })
-            .add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule())
-            .insert_resource(self.settings.clone())
+        physics_tick(app, self.settings.step, |sets| sets.run_if(running));
+        app.insert_resource(self.settings.clone())
             .insert_resource(CarTemplate(self.car.clone()))
             .insert_resource(Telemetry::for_run(&self.settings, &self.car))
             .init_resource::<SimClock>()
@@ -64,7 +63,6 @@ impl Plugin for SimPlugin {
             .init_resource::<CommandSource>()
             .init_resource::<StopAtTick>()
             .init_resource::<RunGeneration>()
-            .init_resource::<PadQueryable>()
             .add_message::<Restart>()
             .add_message::<RunStarted>()
             .insert_resource(PendingRestart(Some(Restart::new(
@@ -73,46 +71,16 @@ impl Plugin for SimPlugin {
                 RunCause::Start,
             ))))
             .configure_sets(
-                FixedUpdate,
-                (
-                    SimSystems::Timeline,
-                    SimSystems::Command,
-                    SimSystems::CommandReady,
-                    SimSystems::Vehicle,
-                )
-                    .chain()
-                    .before(PhysicsSet::SyncBackend)
-                    .run_if(running),
-            )
-            .configure_sets(
-                FixedUpdate,
-                (SimSystems::Sample, SimSystems::Sampled)
-                    .chain()
-                    .after(PhysicsSet::Writeback)
-                    .run_if(running),
-            )
-            .configure_sets(
                 PreUpdate,
                 (SimSystems::Restart, SimSystems::RunStarted).chain(),
             )
-            .add_systems(Startup, spawn_world)
             .add_systems(PreUpdate, restart.in_set(SimSystems::Restart))
             .add_systems(
                 FixedUpdate,
                 (
-                    mark_pad_queryable
-                        .after(PhysicsSet::StepSimulation)
-                        .run_if(|q: Res<PadQueryable>| !q.0),
                     timeline_command
                         .in_set(SimSystems::Timeline)
                         .run_if(resource_equals(CommandSource::Timeline)),
-                    (
-                        vehicle::suspension_rays,
-                        vehicle::tires_and_driveline,
-                        vehicle::apply_body_forces,
-                    )
-                        .chain()
-                        .in_set(SimSystems::Vehicle),
                     take_sample.in_set(SimSystems::Sample),
                 ),
             );
@@ -121,6 +89,63 @@ impl Plugin for SimPlugin {
     fn finish(&self, app: &mut App) {
         deterministic_schedules(app);
     }
+}
+
+/// What the single-car app ([`SimPlugin`]) and a batch ([`super::run_batch`]) share: the fixed
+/// step, rapier at that step, the pad (spawned at `Startup`; cars wait for [`PadQueryable`]), the
+/// vehicle's systems, and the tick's sets in order around rapier's. `gate` decorates the sets
+/// before and after rapier (the single-car app runs them only while its run is on; a batch's
+/// cars finish one by one, so it leaves them as they are). The source of each car's command
+/// (`SimSystems::Timeline`) and its sample (`SimSystems::Sample`) are the caller's.
+pub(super) fn physics_tick(
+    app: &mut App,
+    step: Duration,
+    gate: impl Fn(ScheduleConfigs<InternedSystemSet>) -> ScheduleConfigs<InternedSystemSet>,
+) {
+    app.insert_resource(Time::<Fixed>::from_duration(step))
+        .insert_resource(TimestepMode::Fixed {
+            dt: step.as_secs_f64() as f32,
+            substeps: 1,
+        })
+        .add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule())
+        .init_resource::<PadQueryable>()
+        .configure_sets(
+            FixedUpdate,
+            gate(
+                (
+                    SimSystems::Timeline,
+                    SimSystems::Command,
+                    SimSystems::CommandReady,
+                    SimSystems::Vehicle,
+                )
+                    .chain()
+                    .before(PhysicsSet::SyncBackend),
+            ),
+        )
+        .configure_sets(
+            FixedUpdate,
+            gate(
+                (SimSystems::Sample, SimSystems::Sampled)
+                    .chain()
+                    .after(PhysicsSet::Writeback),
+            ),
+        )
+        .add_systems(Startup, spawn_world)
+        .add_systems(
+            FixedUpdate,
+            (
+                mark_pad_queryable
+                    .after(PhysicsSet::StepSimulation)
+                    .run_if(|q: Res<PadQueryable>| !q.0),
+                (
+                    vehicle::suspension_rays,
+                    vehicle::tires_and_driveline,
+                    vehicle::apply_body_forces,
+                )
+                    .chain()
+                    .in_set(SimSystems::Vehicle),
+            ),
+        );
 }
 
 /// The pad only: the first car comes through the restart path once rapier has stepped with it.

@@ -8,7 +8,7 @@ use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-use super::plugin::SimPlugin;
+use super::plugin::{SimPlugin, deterministic_schedules};
 use super::settings::{SimClock, SimSettings};
 use super::stop::SimStatus;
 use super::telemetry::Telemetry;
@@ -18,7 +18,7 @@ use crate::vehicle::Car;
 
 /// Virtual time handed to the app per update: many fixed ticks per update keeps Bevy's per-frame
 /// overhead out of the physics cost, and stays under `Time<Virtual>`'s 250 ms clamp.
-const CHUNK: Duration = Duration::from_millis(100);
+pub(super) const CHUNK: Duration = Duration::from_millis(100);
 
 /// Builds the car of a scene: its tire (the built-in set, or the .tir file, already resolved by
 /// [`crate::scene::load_scene`] against the scene file's folder, with the scene's scaling
@@ -31,25 +31,40 @@ pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
 /// Builds the headless app for a scene (not yet updated). `setup` adds to it before it is finished:
 /// the plugins and resources of a recorder, a replay feed or a test.
 pub fn headless_app(scene: &Scene, car: Car, setup: impl FnOnce(&mut App)) -> App {
+    let mut app = headless_base();
+    app.add_plugins(SimPlugin {
+        settings: SimSettings::new(scene.clone()),
+        car,
+    });
+    setup(&mut app);
+    finish_headless(&mut app);
+    app
+}
+
+/// What every headless app (a scene's, a batch's) starts from: Bevy's minimal plugins without
+/// their runner (the caller updates the app) and transforms, and [`CHUNK`] of virtual time per
+/// update.
+pub(super) fn headless_base() -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
         TransformPlugin,
-        SimPlugin {
-            settings: SimSettings::new(scene.clone()),
-            car,
-        },
     ))
     .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK));
-    setup(&mut app);
+    app
+}
+
+/// Finishes a headless app once everything is added: its plugins finished, the fixed schedules
+/// deterministic, and every schedule on one thread (one car is far too little work to share
+/// between threads: the multi-threaded executor's hand-offs cost more than the systems
+/// themselves, and parallel scenes or batches use the other cores).
+pub(super) fn finish_headless(app: &mut App) {
     app.finish();
     app.cleanup();
-    // One car is far too little work to share between threads: the multi-threaded executor's
-    // hand-offs cost more than the systems themselves, and parallel scenes use the other cores.
+    deterministic_schedules(app);
     for (_, schedule) in app.world_mut().resource_mut::<Schedules>().iter_mut() {
         schedule.set_executor(SingleThreadedExecutor::new());
     }
-    app
 }
 
 /// A headless run that has reached its end.

@@ -12,6 +12,7 @@ mod command;
 mod controller;
 mod driver;
 mod geometry;
+mod ground_ray;
 mod params;
 mod spawn;
 mod steering;

@@ -3,6 +3,7 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
+use bevy_rapier3d::parry::query::RayIntersection;
 use bevy_rapier3d::prelude::*;
 
 use super::aero::drag_force_n;
@@ -10,6 +11,7 @@ use super::car::{Car, Contact, iso_to_bevy};
 use super::command::{CarCommand, DriveCommand};
 use super::controller::drive_torque_nm;
 use super::geometry::GRAVITY_MPS2;
+use super::ground_ray::{cast_at_fixed, fixed_leaves};
 use super::steering::ackermann_angles_rad;
 use super::surface::{CarSurface, PadSurface, SurfaceSpec};
 use super::suspension::{CornerInput, compression_m, jacking_force_n, ray_length_m, solve_corner};
@@ -39,14 +41,18 @@ const RAY_STARTS_INSIDE_M: f32 = 1e-6;
 /// stands on its tread (a car tipped further is on its side; the body collider carries it).
 const MAX_TILT_COS: f64 = 0.5;
 
-/// Casts each corner's suspension ray down the body's vertical axis against the fixed pad
-/// colliders and solves the corner's spring, anti-roll bar and tire in series
-/// (`vehicle::suspension`): contact point and normal, strut length, tire load, loaded and rolling radii
-/// and the wheel's inclination to the ground.
+/// Casts each corner's suspension ray down the body's vertical axis against the fixed colliders
+/// (the pad, and any a scene adds; the nearest hit, as rapier's query pipeline with
+/// `QueryFilter::only_fixed()` gives it, cast straight at those colliders: `ground_ray`) and
+/// solves the corner's spring, anti-roll bar and tire in series (`vehicle::suspension`): contact
+/// point and normal, strut length, tire load, loaded and rolling radii and the wheel's
+/// inclination to the ground.
 pub fn suspension_rays(
     time: Res<Time<Fixed>>,
     rapier: ReadRapierContext,
-    mut cars: Query<(Entity, &mut Car, &Transform)>,
+    mut cars: Query<(&mut Car, &Transform)>,
+    // this tick's fixed leaves of rapier's query tree, kept so a tick allocates nothing
+    mut fixed: Local<Vec<u32>>,
 ) {
     let dt = time.delta_secs_f64();
     let Ok(context) = rapier.single() else {
@@ -55,79 +61,89 @@ pub fn suspension_rays(
     if dt <= 0.0 {
         return;
     }
-    for (entity, mut car, tf) in &mut cars {
-        let car = &mut *car;
-        let p = &car.params;
-        let rot = tf.rotation.as_dquat();
-        let com = tf.translation.as_dvec3();
-        let down = -(rot * DVec3::Y);
-        let max_len = ray_length_m(&p.suspension, p.wheel_radius_m);
-        // One query-pipeline scope for all four rays: building it is a noticeable share of a tick.
-        let hardpoints = car.corners.map(|c| com + rot * iso_to_bevy(c.hardpoint_m));
-        let hits = context.with_query_pipeline(
-            QueryFilter::only_fixed().exclude_rigid_body(entity),
-            |qp| {
-                hardpoints.map(|hp| {
-                    qp.cast_ray_and_get_normal(hp.as_vec3(), down.as_vec3(), max_len as f32, true)
-                })
-            },
-        );
-        let roll = body_roll_rad(rot, hits.iter().flatten().map(|(_, h)| dvec(h.normal)));
-        let old_compression = car
-            .wheels
-            .each_ref()
-            .map(|w| compression_m(&p.suspension, w.spring_length_m));
-        for (k, ((wheel, hp), hit)) in car.wheels.iter_mut().zip(hardpoints).zip(hits).enumerate() {
-            let corner = &car.corners[k];
-            let axle = if corner.is_front { &p.front } else { &p.rear };
-            let ground = hit
-                .map(|(_, h)| (h, dvec(h.normal).normalize_or(DVec3::Y)))
-                .filter(|(h, n)| {
-                    h.time_of_impact > RAY_STARTS_INSIDE_M && n.dot(-down) >= MAX_TILT_COS
-                });
-            let cos_tilt = ground.map_or(1.0, |(_, n)| n.dot(-down));
-            let direct_load_n = axle.unsprung_mass_kg * GRAVITY_MPS2 * cos_tilt
-                + jacking_force_n(
-                    wheel.forces.fy_n,
-                    corner.side,
-                    axle.roll_centre_height_m,
-                    p.track_m,
-                );
-            let state = solve_corner(
-                &p.suspension,
-                &CornerInput {
-                    ray_to_ground_m: ground.map(|(h, _)| f64::from(h.time_of_impact)),
-                    cos_tilt,
-                    old_length_m: wheel.spring_length_m,
-                    other_compression_m: old_compression[k ^ 1],
-                    anti_roll_bar_npm: axle.anti_roll_bar_npm,
-                    tire_stiffness_npm: p.tire_vertical_stiffness_npm,
-                    unloaded_radius_m: p.wheel_radius_m,
-                    direct_load_n,
-                    dt_s: dt,
-                },
-            );
-            wheel.spring_length_m = state.length_m;
-            wheel.normal_load_n = state.tire_load_n;
-            wheel.loaded_radius_m = p.wheel_radius_m - state.deflection_m;
-            wheel.effective_radius_m = p.wheel_radius_m - state.deflection_m / 3.0;
-            // In each tire's own frame (ISO inclination, positive with the top leaning to the
-            // tire's right; a right-hand tire is mirrored) static negative camber leans both tops
-            // inward, i.e. positive; a body rolled to the right (roll > 0) leans the left tire to
-            // its right (positive) and the mirrored right tire to its left (negative).
-            wheel.camber_rad =
-                -axle.static_camber_deg.to_radians() + corner.side * axle.roll_camber * roll;
-            wheel.contact = ground.filter(|_| state.tire_load_n > 0.0).map(|(_, n)| {
-                // The contact patch lies under the wheel centre, a loaded radius down the normal.
-                let centre = hp + down * state.length_m;
-                Contact {
-                    point: centre - n * wheel.loaded_radius_m,
-                    normal: n,
-                    spring_length_m: state.length_m,
-                    compression_rate_mps: state.compression_rate_mps,
-                }
+    // One query-pipeline scope for every car's rays: a car is dynamic, so `only_fixed` already
+    // leaves its own body out, as the filter's `exclude_rigid_body` did.
+    context.with_query_pipeline(QueryFilter::only_fixed(), |qp| {
+        let qp = &qp.query_pipeline;
+        fixed_leaves(qp, &mut fixed);
+        for (mut car, tf) in &mut cars {
+            car_rays(&mut car, tf, dt, |hp, down, max_len| {
+                cast_at_fixed(qp, &fixed, hp, down, max_len, true).map(|(_, hit)| hit)
             });
         }
+    });
+}
+
+/// One car's [`suspension_rays`]: `cast` gives the fixed ground's hit of the ray from a hardpoint
+/// down the body axis (world origin, unit direction, length in m).
+fn car_rays(
+    car: &mut Car,
+    tf: &Transform,
+    dt: f64,
+    cast: impl Fn(Vec3, Vec3, f32) -> Option<RayIntersection>,
+) {
+    let p = &car.params;
+    let rot = tf.rotation.as_dquat();
+    let com = tf.translation.as_dvec3();
+    let down = -(rot * DVec3::Y);
+    let max_len = ray_length_m(&p.suspension, p.wheel_radius_m);
+    let hardpoints = car.corners.map(|c| com + rot * iso_to_bevy(c.hardpoint_m));
+    let hits = hardpoints.map(|hp| cast(hp.as_vec3(), down.as_vec3(), max_len as f32));
+    let roll = body_roll_rad(rot, hits.iter().flatten().map(|h| dvec(h.normal)));
+    let old_compression = car
+        .wheels
+        .each_ref()
+        .map(|w| compression_m(&p.suspension, w.spring_length_m));
+    for (k, ((wheel, hp), hit)) in car.wheels.iter_mut().zip(hardpoints).zip(hits).enumerate() {
+        let corner = &car.corners[k];
+        let axle = if corner.is_front { &p.front } else { &p.rear };
+        let ground = hit
+            .map(|h| (h, dvec(h.normal).normalize_or(DVec3::Y)))
+            .filter(|(h, n)| {
+                h.time_of_impact > RAY_STARTS_INSIDE_M && n.dot(-down) >= MAX_TILT_COS
+            });
+        let cos_tilt = ground.map_or(1.0, |(_, n)| n.dot(-down));
+        let direct_load_n = axle.unsprung_mass_kg * GRAVITY_MPS2 * cos_tilt
+            + jacking_force_n(
+                wheel.forces.fy_n,
+                corner.side,
+                axle.roll_centre_height_m,
+                p.track_m,
+            );
+        let state = solve_corner(
+            &p.suspension,
+            &CornerInput {
+                ray_to_ground_m: ground.map(|(h, _)| f64::from(h.time_of_impact)),
+                cos_tilt,
+                old_length_m: wheel.spring_length_m,
+                other_compression_m: old_compression[k ^ 1],
+                anti_roll_bar_npm: axle.anti_roll_bar_npm,
+                tire_stiffness_npm: p.tire_vertical_stiffness_npm,
+                unloaded_radius_m: p.wheel_radius_m,
+                direct_load_n,
+                dt_s: dt,
+            },
+        );
+        wheel.spring_length_m = state.length_m;
+        wheel.normal_load_n = state.tire_load_n;
+        wheel.loaded_radius_m = p.wheel_radius_m - state.deflection_m;
+        wheel.effective_radius_m = p.wheel_radius_m - state.deflection_m / 3.0;
+        // In each tire's own frame (ISO inclination, positive with the top leaning to the
+        // tire's right; a right-hand tire is mirrored) static negative camber leans both tops
+        // inward, i.e. positive; a body rolled to the right (roll > 0) leans the left tire to
+        // its right (positive) and the mirrored right tire to its left (negative).
+        wheel.camber_rad =
+            -axle.static_camber_deg.to_radians() + corner.side * axle.roll_camber * roll;
+        wheel.contact = ground.filter(|_| state.tire_load_n > 0.0).map(|(_, n)| {
+            // The contact patch lies under the wheel centre, a loaded radius down the normal.
+            let centre = hp + down * state.length_m;
+            Contact {
+                point: centre - n * wheel.loaded_radius_m,
+                normal: n,
+                spring_length_m: state.length_m,
+                compression_rate_mps: state.compression_rate_mps,
+            }
+        });
     }
 }
 
