@@ -107,45 +107,133 @@ pub(super) fn physics_tick(
             dt: step.as_secs_f64() as f32,
             substeps: 1,
         })
-        .add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule())
-        .init_resource::<PadQueryable>()
-        .configure_sets(
-            FixedUpdate,
-            gate(
-                (
-                    SimSystems::Timeline,
-                    SimSystems::Command,
-                    SimSystems::CommandReady,
-                    SimSystems::Vehicle,
-                )
-                    .chain()
-                    .before(PhysicsSet::SyncBackend),
-            ),
-        )
-        .configure_sets(
-            FixedUpdate,
-            gate(
-                (SimSystems::Sample, SimSystems::Sampled)
-                    .chain()
-                    .after(PhysicsSet::Writeback),
-            ),
-        )
-        .add_systems(Startup, spawn_world)
-        .add_systems(
-            FixedUpdate,
+        .init_resource::<PadQueryable>();
+    if app.world().contains_resource::<LeanRapier>() {
+        lean_rapier(app);
+    } else {
+        app.add_plugins(RapierPhysicsPlugin::<NoUserData>::default().in_fixed_schedule());
+    }
+    app.configure_sets(
+        FixedUpdate,
+        gate(
             (
-                mark_pad_queryable
-                    .after(PhysicsSet::StepSimulation)
-                    .run_if(|q: Res<PadQueryable>| !q.0),
+                SimSystems::Timeline,
+                SimSystems::Command,
+                SimSystems::CommandReady,
+                SimSystems::Vehicle,
+            )
+                .chain()
+                .before(PhysicsSet::SyncBackend),
+        ),
+    )
+    .configure_sets(
+        FixedUpdate,
+        gate(
+            (SimSystems::Sample, SimSystems::Sampled)
+                .chain()
+                .after(PhysicsSet::Writeback),
+        ),
+    )
+    .add_systems(Startup, spawn_world)
+    .add_systems(
+        FixedUpdate,
+        (
+            mark_pad_queryable
+                .after(PhysicsSet::StepSimulation)
+                .run_if(|q: Res<PadQueryable>| !q.0),
+            (
+                vehicle::suspension_rays,
+                vehicle::tires_and_driveline,
+                vehicle::apply_body_forces,
+            )
+                .chain()
+                .in_set(SimSystems::Vehicle),
+        ),
+    );
+}
+
+/// Present (inserted before [`SimPlugin`] or a batch is built) in a headless app: rapier runs with
+/// only the systems that do something there ([`lean_rapier`]).
+#[derive(Resource)]
+pub(super) struct LeanRapier;
+
+/// Rapier in `FixedUpdate` for a headless app: its own sets in their order and the same systems
+/// the default setup (`RapierPhysicsPlugin::get_systems`) runs, in the same order, less those that
+/// can do nothing in a headless run, whose ten are each a system run a tick (its queries'
+/// archetype checks, its change detection) and some of them a command sync point:
+/// - `setup_rapier_configuration`: gives a context without one its configuration; the one context
+///   got it at `PreStartup`, from the same system.
+/// - `update_character_controls`: no entity has a character controller.
+/// - `on_add_entity_with_parent`, `on_change_context`: move entities between rapier contexts;
+///   there is one.
+/// - `init_joints`, `apply_joint_user_changes`: nothing has a joint.
+/// - `apply_scale`: rescales a collider whose `Transform` scale changed; no scale ever differs
+///   from 1 (the car's and the pad's shapes are spawned at scale 1 and only moved by rapier).
+/// - `apply_initial_rigid_body_impulses`: nothing has an `ExternalImpulse`.
+/// - `update_colliding_entities`: nothing has `CollidingEntities`.
+/// - `writeback_mass_properties`: writes `ReadMassProperties`, which nothing reads.
+///
+/// What is kept is everything a run goes through: transform propagation (a new car's and its
+/// collider's `GlobalTransform` before rapier takes them in), removals, the bodies' and colliders'
+/// creation, the user changes (this tick's `ExternalForce` among them), the step, and the bodies'
+/// writeback. Results are the default setup's, bit for bit (the reference replays, recorded in
+/// the window, verify headless; `tests/batch.rs`); the window keeps the default setup.
+fn lean_rapier(app: &mut App) {
+    use bevy::transform::systems::{propagate_parent_transforms, sync_simple_transforms};
+    use bevy_rapier3d::plugin::systems;
+    use bevy_rapier3d::plugin::{RapierBevyComponentApply, RapierTransformPropagateSet};
+    app.add_plugins(
+        RapierPhysicsPlugin::<NoUserData>::default()
+            .in_fixed_schedule()
+            .with_default_system_setup(false),
+    )
+    .configure_sets(
+        FixedUpdate,
+        (
+            PhysicsSet::SyncBackend,
+            PhysicsSet::StepSimulation,
+            PhysicsSet::Writeback,
+        )
+            .chain()
+            .before(TransformSystems::Propagate),
+    )
+    .configure_sets(
+        FixedUpdate,
+        RapierTransformPropagateSet.in_set(PhysicsSet::SyncBackend),
+    )
+    .configure_sets(
+        FixedUpdate,
+        RapierBevyComponentApply.in_set(PhysicsSet::SyncBackend),
+    )
+    .add_systems(
+        FixedUpdate,
+        (
+            (sync_simple_transforms, propagate_parent_transforms)
+                .chain()
+                .in_set(RapierTransformPropagateSet),
+            (
                 (
-                    vehicle::suspension_rays,
-                    vehicle::tires_and_driveline,
-                    vehicle::apply_body_forces,
+                    systems::sync_removals,
+                    systems::init_rigid_bodies,
+                    systems::init_colliders,
                 )
                     .chain()
-                    .in_set(SimSystems::Vehicle),
-            ),
-        );
+                    .in_set(PhysicsSet::SyncBackend),
+                systems::apply_collider_user_changes.in_set(RapierBevyComponentApply),
+                systems::apply_rigid_body_user_changes.in_set(RapierBevyComponentApply),
+            )
+                .chain(),
+        )
+            .chain(),
+    )
+    .add_systems(
+        FixedUpdate,
+        systems::step_simulation::<NoUserData>.in_set(PhysicsSet::StepSimulation),
+    )
+    .add_systems(
+        FixedUpdate,
+        systems::writeback_rigid_bodies.in_set(PhysicsSet::Writeback),
+    );
 }
 
 /// The pad only: the first car comes through the restart path once rapier has stepped with it.

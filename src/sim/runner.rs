@@ -8,7 +8,7 @@ use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-use super::plugin::{SimPlugin, deterministic_schedules};
+use super::plugin::{LeanRapier, SimPlugin, deterministic_schedules};
 use super::settings::{SimClock, SimSettings};
 use super::stop::SimStatus;
 use super::telemetry::Telemetry;
@@ -42,15 +42,16 @@ pub fn headless_app(scene: &Scene, car: Car, setup: impl FnOnce(&mut App)) -> Ap
 }
 
 /// What every headless app (a scene's, a batch's) starts from: Bevy's minimal plugins without
-/// their runner (the caller updates the app) and transforms, and [`CHUNK`] of virtual time per
-/// update.
+/// their runner (the caller updates the app) and transforms, [`CHUNK`] of virtual time per
+/// update, and rapier's systems for a headless run ([`LeanRapier`]).
 pub(super) fn headless_base() -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
         TransformPlugin,
     ))
-    .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK));
+    .insert_resource(TimeUpdateStrategy::ManualDuration(CHUNK))
+    .insert_resource(LeanRapier);
     app
 }
 
