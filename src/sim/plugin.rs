@@ -274,7 +274,7 @@ mod tests {
 
     use super::*;
     use crate::scene::Scene;
-    use crate::sim::{build_car, headless_app};
+    use crate::sim::{SimSettings, SimStatus, Telemetry, build_car, headless_app};
 
     fn steer_left(mut c: ResMut<DriveCommand>) {
         c.steer_deg = 1.0;
@@ -308,6 +308,174 @@ mod tests {
                 app.update();
             }
         }))
+    }
+
+    /// The names of the systems in `app`'s `FixedUpdate` (after an update built it).
+    fn fixed_update_systems(app: &App) -> Vec<String> {
+        let schedules = app.world().resource::<Schedules>();
+        let schedule = schedules.get(FixedUpdate).expect("FixedUpdate exists");
+        schedule
+            .systems()
+            .expect("the schedule is built")
+            .map(|(_, system)| format!("{}", system.name()))
+            .collect()
+    }
+
+    /// The app a window builds around [`SimPlugin`] (rapier's default system setup), without the
+    /// window: the reference the headless app's leaner rapier must equal.
+    fn default_setup_app(scene: &Scene, car: Car, setup: impl FnOnce(&mut App)) -> App {
+        use bevy::app::ScheduleRunnerPlugin;
+        use bevy::time::TimeUpdateStrategy;
+        let mut app = App::new();
+        app.add_plugins((
+            MinimalPlugins.build().disable::<ScheduleRunnerPlugin>(),
+            TransformPlugin,
+            SimPlugin {
+                settings: SimSettings::new(scene.clone()),
+                car,
+            },
+        ))
+        .insert_resource(TimeUpdateStrategy::ManualDuration(
+            std::time::Duration::from_millis(100),
+        ));
+        setup(&mut app);
+        app.finish();
+        app.cleanup();
+        app
+    }
+
+    /// Rapier's systems that can do nothing in a headless run (`lean_rapier` says why).
+    const IDLE_HEADLESS: [&str; 10] = [
+        "::setup_rapier_configuration",
+        "::update_character_controls",
+        "::on_add_entity_with_parent",
+        "::on_change_context",
+        "::init_joints",
+        "::apply_joint_user_changes",
+        "::apply_scale",
+        "::apply_initial_rigid_body_impulses",
+        "::update_colliding_entities",
+        "::writeback_mass_properties",
+    ];
+
+    /// Rapier's systems a run goes through.
+    const KEPT: [&str; 9] = [
+        "::sync_simple_transforms",
+        "::propagate_parent_transforms",
+        "::sync_removals",
+        "::init_rigid_bodies",
+        "::init_colliders",
+        "::apply_collider_user_changes",
+        "::apply_rigid_body_user_changes",
+        "::step_simulation<()>",
+        "::writeback_rigid_bodies",
+    ];
+
+    #[test]
+    fn the_headless_tick_runs_none_of_rapiers_systems_that_do_nothing_there() {
+        let scene = Scene::default();
+        let car = build_car(&scene).unwrap();
+        let mut lean = headless_app(&scene, car.clone(), |_| {});
+        let mut full = default_setup_app(&scene, car, |_| {});
+        // The first update builds the schedules, the second runs fixed ticks.
+        for _ in 0..2 {
+            lean.update();
+            full.update();
+        }
+        let (lean, full) = (fixed_update_systems(&lean), fixed_update_systems(&full));
+        let count =
+            |systems: &[String], name: &str| systems.iter().filter(|s| s.ends_with(name)).count();
+        for name in IDLE_HEADLESS {
+            // The window's default setup has each (so the names are rapier's own) ...
+            assert_eq!(count(&full, name), 1, "{name} in {full:#?}");
+            // ... and the headless tick none.
+            assert_eq!(count(&lean, name), 0, "{name} in {lean:#?}");
+        }
+        for name in KEPT {
+            assert_eq!(count(&full, name), 1, "{name} in {full:#?}");
+            assert_eq!(count(&lean, name), 1, "{name} in {lean:#?}");
+        }
+        // Nothing else of rapier's or Bevy's runs headless but the kept ones and sync points.
+        let other: Vec<&String> = lean
+            .iter()
+            .filter(|s| {
+                !s.starts_with("tvdsim::")
+                    && !s.ends_with("apply_deferred")
+                    && !KEPT.iter().any(|k| s.ends_with(k))
+            })
+            .collect();
+        assert!(other.is_empty(), "{other:#?}");
+    }
+
+    /// The car's pose and velocity, every tick, as bits.
+    #[derive(Resource, Default)]
+    struct BodyTrace(Vec<[u32; 13]>);
+
+    fn trace_body(mut trace: ResMut<BodyTrace>, cars: Query<(&Transform, &Velocity), With<Car>>) {
+        for (tf, v) in &cars {
+            let mut bits = [0u32; 13];
+            let values = tf
+                .translation
+                .to_array()
+                .into_iter()
+                .chain(tf.rotation.to_array())
+                .chain(v.linear.to_array())
+                .chain(v.angular.to_array());
+            for (b, x) in bits.iter_mut().zip(values) {
+                *b = x.to_bits();
+            }
+            trace.0.push(bits);
+        }
+    }
+
+    /// Runs `scene` to its end in `app`, restarting it once (a reset, as the window's R key does)
+    /// after `reset_after` updates; returns the body's trace and the final telemetry's text.
+    fn run_with_reset(mut app: App, scene: &Scene, reset_after: usize) -> (Vec<[u32; 13]>, String) {
+        let car = build_car(scene).unwrap();
+        for update in 0..10_000 {
+            app.update();
+            if update == reset_after {
+                app.world_mut().write_message(Restart::new(
+                    scene.clone(),
+                    car.clone(),
+                    RunCause::Reset,
+                ));
+            }
+            if update > reset_after + 2 && app.world().resource::<SimStatus>().finished {
+                break;
+            }
+        }
+        let world = app.world();
+        (
+            world.resource::<BodyTrace>().0.clone(),
+            format!("{:?}", world.resource::<Telemetry>()),
+        )
+    }
+
+    #[test]
+    fn the_lean_headless_rapier_gives_the_default_setups_run_bit_for_bit() {
+        let add_trace = |app: &mut App| {
+            app.init_resource::<BodyTrace>()
+                .add_systems(FixedUpdate, trace_body.in_set(SimSystems::Sampled));
+        };
+        let mut spinner = Scene::default();
+        spinner.duration_s = 4.0;
+        spinner.maneuver.launch_s = 3.0;
+        spinner.maneuver.target_speed_kmh = crate::scene::Schedule::constant(110.0);
+        spinner.maneuver.steer_deg = crate::scene::Schedule {
+            initial: 0.0,
+            points: vec![(0.5, 25.0)],
+            ..crate::scene::Schedule::default()
+        };
+        for scene in [Scene::default(), spinner] {
+            let car = build_car(&scene).unwrap();
+            let lean = run_with_reset(headless_app(&scene, car.clone(), add_trace), &scene, 7);
+            let full = run_with_reset(default_setup_app(&scene, car, add_trace), &scene, 7);
+            // Two runs' worth of ticks (the reset's), each one's pose and velocity the same.
+            assert!(lean.0.len() > 200, "{} ticks", lean.0.len());
+            assert!(lean.0 == full.0, "{}: the bodies part", scene.name);
+            assert_eq!(lean.1, full.1, "{}", scene.name);
+        }
     }
 
     #[test]
