@@ -458,8 +458,10 @@ mod tests {
             app.init_resource::<BodyTrace>()
                 .add_systems(FixedUpdate, trace_body.in_set(SimSystems::Sampled));
         };
-        let mut spinner = Scene::default();
-        spinner.duration_s = 4.0;
+        let mut spinner = Scene {
+            duration_s: 4.0,
+            ..Scene::default()
+        };
         spinner.maneuver.launch_s = 3.0;
         spinner.maneuver.target_speed_kmh = crate::scene::Schedule::constant(110.0);
         spinner.maneuver.steer_deg = crate::scene::Schedule {
