@@ -75,6 +75,7 @@ fn control_panel(
     mut command: ResMut<DriveCommand>,
     mut manual: ResMut<Manual>,
     cars: Query<&Car>,
+    hud_bottom: Res<super::panels::HudBottom>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     let control_status = cars
@@ -84,7 +85,7 @@ fn control_panel(
     // starts collapsed there (its state is egui's from then on).
     let roomy = ctx.viewport_rect().width() >= super::window_size::ROOMY_WIDTH;
     egui::Window::new("Controls")
-        .anchor(egui::Align2::RIGHT_TOP, [-10.0, 200.0])
+        .anchor(egui::Align2::RIGHT_TOP, [-10.0, hud_bottom.0 + 8.0])
         .default_width(330.0)
         .default_open(roomy)
         .show(ctx, |ui| {

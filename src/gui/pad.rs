@@ -4,6 +4,7 @@
 use bevy::prelude::*;
 
 use super::WindowSet;
+use super::flat_material::FlatMaterial;
 use super::history::WindowHistory;
 use super::quality::Quality;
 use crate::vehicle::Car;
@@ -15,7 +16,11 @@ pub const SKIDPAD_RADII_M: [f32; 3] = [20.0, 37.8, 56.4];
 /// The pad mesh is this big; the physics pad (a half-space) never ends.
 const PAD_SIZE_M: f32 = 8000.0;
 const GRID_M: f32 = 10.0;
-const GRID_REACH_M: f32 = 200.0;
+/// The grid's lines fade out with distance from the car between these two distances (m): far
+/// lines, a pixel wide and at a grazing angle, broke into aliased dashes (worst at Low's half
+/// render scale), and nothing beyond the fade is drawn.
+const GRID_FADE_START_M: f32 = 30.0;
+const GRID_REACH_M: f32 = 150.0;
 
 /// The pad, its markings, the sky and the sun.
 pub fn plugin(app: &mut App) {
@@ -32,18 +37,37 @@ pub fn plugin(app: &mut App) {
         );
 }
 
+/// The pad's two materials: lit (PBR) and flat, swapped when the quality changes.
+#[derive(Resource)]
+struct PadMaterials {
+    lit: Handle<StandardMaterial>,
+    flat: Handle<FlatMaterial>,
+}
+
 fn spawn_pad(
     quality: Res<Quality>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
+    mut flats: ResMut<Assets<FlatMaterial>>,
 ) {
-    commands.spawn((
+    let pad = PadMaterials {
+        lit: materials.add(lit_pad_material()),
+        flat: flats.add(FlatMaterial {
+            color: UNLIT_PAD.into(),
+        }),
+    };
+    let mut e = commands.spawn((
         PadMesh,
         Mesh3d(meshes.add(Plane3d::default().mesh().size(PAD_SIZE_M, PAD_SIZE_M))),
-        MeshMaterial3d(materials.add(pad_material(quality.knobs().lit_pad))),
         Transform::from_xyz(0.0, -0.002, 0.0),
     ));
+    if quality.knobs().lit_pad {
+        e.insert(MeshMaterial3d(pad.lit.clone()));
+    } else {
+        e.insert(MeshMaterial3d(pad.flat.clone()));
+    }
+    commands.insert_resource(pad);
     commands.spawn((
         DirectionalLight {
             illuminance: 12_000.0,
@@ -69,9 +93,10 @@ fn spawn_pad(
 /// llvmpipe is in the README's frame-time breakdown: the lit pad is most of a frame).
 fn shadows_follow_quality(
     quality: Res<Quality>,
+    mut commands: Commands,
     mut lights: Query<&mut DirectionalLight>,
-    pads: Query<&MeshMaterial3d<StandardMaterial>, With<PadMesh>>,
-    mut materials: ResMut<Assets<StandardMaterial>>,
+    pads: Query<Entity, With<PadMesh>>,
+    materials: Option<Res<PadMaterials>>,
 ) {
     if !quality.is_changed() {
         return;
@@ -80,31 +105,31 @@ fn shadows_follow_quality(
     for mut l in &mut lights {
         l.shadow_maps_enabled = knobs.shadows;
     }
-    for m in &pads {
-        if let Some(mut m) = materials.get_mut(&m.0) {
-            *m = pad_material(knobs.lit_pad);
+    let Some(materials) = materials else { return };
+    for e in &pads {
+        let mut e = commands.entity(e);
+        if knobs.lit_pad {
+            e.remove::<MeshMaterial3d<FlatMaterial>>()
+                .insert(MeshMaterial3d(materials.lit.clone()));
+        } else {
+            e.remove::<MeshMaterial3d<StandardMaterial>>()
+                .insert(MeshMaterial3d(materials.flat.clone()));
         }
     }
 }
 
-/// The asphalt: lit by the sun and the sky (PBR), or unlit in the colour the lit pad shows at
-/// High quality (measured from a screenshot: about (119, 119, 125) of 255), so the pad looks the
-/// same at every quality.
-fn pad_material(lit: bool) -> StandardMaterial {
-    if lit {
-        StandardMaterial {
-            base_color: Color::srgb(0.22, 0.22, 0.24),
-            perceptual_roughness: 0.95,
-            ..default()
-        }
-    } else {
-        StandardMaterial {
-            base_color: Color::srgb_u8(119, 119, 125),
-            unlit: true,
-            ..default()
-        }
+/// The asphalt lit by the sun and the sky (PBR), at Medium and High.
+fn lit_pad_material() -> StandardMaterial {
+    StandardMaterial {
+        base_color: Color::srgb(0.22, 0.22, 0.24),
+        perceptual_roughness: 0.95,
+        ..default()
     }
 }
+
+/// The asphalt at Low, drawn flat in the colour the lit pad shows at High quality (measured from a
+/// screenshot: about (119, 119, 125) of 255), so the pad looks the same at every quality.
+const UNLIT_PAD: Color = Color::srgb_u8(119, 119, 125);
 
 /// The pad's plane, whose shading follows the quality.
 #[derive(Component)]
@@ -121,28 +146,33 @@ fn draw_markings(
     let snap = |v: f32| (v / GRID_M).round() * GRID_M;
     let (cx, cz) = (snap(centre.x), snap(centre.z));
     let steps = (GRID_REACH_M / GRID_M) as i32;
+    let strong = |v: f32| (v / 50.0).round() * 50.0 == v;
+    // opacity at a point: the line's own, faded with the point's distance from the car
+    let faded = |base: f32, p: Vec3| {
+        let d = Vec2::new(p.x - centre.x, p.z - centre.z).length();
+        let fade = 1.0 - (d - GRID_FADE_START_M) / (GRID_REACH_M - GRID_FADE_START_M);
+        Color::srgba(1.0, 1.0, 1.0, base * fade.clamp(0.0, 1.0))
+    };
     for k in -steps..=steps {
         let off = k as f32 * GRID_M;
-        let strong = |v: f32| (v / 50.0).round() * 50.0 == v;
-        let colour = |v: f32| {
-            if strong(v) {
-                Color::srgba(1.0, 1.0, 1.0, 0.55)
-            } else {
-                Color::srgba(1.0, 1.0, 1.0, 0.15)
+        for (fixed, along_x) in [(cx + off, false), (cz + off, true)] {
+            let base = if strong(fixed) { 0.55 } else { 0.15 };
+            let point = |t: f32| {
+                if along_x {
+                    Vec3::new(cx + t, 0.01, fixed)
+                } else {
+                    Vec3::new(fixed, 0.01, cz + t)
+                }
+            };
+            // one segment per grid step, so the fade is piecewise linear along the line
+            for j in -steps..steps {
+                let (a, b) = (point(j as f32 * GRID_M), point((j + 1) as f32 * GRID_M));
+                let (ca, cb) = (faded(base, a), faded(base, b));
+                if ca.alpha() > 0.0 || cb.alpha() > 0.0 {
+                    gizmos.line_gradient(a, b, ca, cb);
+                }
             }
-        };
-        let x = cx + off;
-        gizmos.line(
-            Vec3::new(x, 0.01, cz - GRID_REACH_M),
-            Vec3::new(x, 0.01, cz + GRID_REACH_M),
-            colour(x),
-        );
-        let z = cz + off;
-        gizmos.line(
-            Vec3::new(cx - GRID_REACH_M, 0.01, z),
-            Vec3::new(cx + GRID_REACH_M, 0.01, z),
-            colour(z),
-        );
+        }
     }
     for r in SKIDPAD_RADII_M {
         gizmos

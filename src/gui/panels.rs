@@ -35,7 +35,21 @@ pub fn plugin(app: &mut App) {
     if !app.is_plugin_added::<FrameTimeDiagnosticsPlugin>() {
         app.add_plugins(FrameTimeDiagnosticsPlugin::default());
     }
-    app.add_systems(EguiPrimaryContextPass, draw_panels);
+    app.init_resource::<HudBottom>()
+        .add_systems(EguiPrimaryContextPass, draw_panels);
+}
+
+/// Where the HUD window ended last frame (egui points from the top), so the Controls window
+/// below it starts under the HUD's last line however many lines the HUD has (a fixed offset let
+/// a two-line quality reason push the physics line behind the Controls button).
+#[derive(Resource, Debug, Clone, Copy)]
+pub struct HudBottom(pub f32);
+
+impl Default for HudBottom {
+    /// About the HUD's height with one line per row, before it was first drawn.
+    fn default() -> Self {
+        HudBottom(200.0)
+    }
 }
 
 /// Every `n`-th of `len` items so that at most `max_points` remain (the quality's
@@ -96,7 +110,7 @@ fn draw_panels(
     cars: Query<&Car>,
     history: Res<WindowHistory>,
     quality_res: (ResMut<Quality>, ResMut<QualityReason>),
-    mut view: ResMut<View3d>,
+    (mut view, mut hud_bottom): (ResMut<View3d>, ResMut<HudBottom>),
     settings: Res<SimSettings>,
     status: Res<SimStatus>,
     command: Res<DriveCommand>,
@@ -165,88 +179,93 @@ fn draw_panels(
             .max_rect(ctx.viewport_rect()),
     );
     let panel_width = (PANEL_SHARE * ctx.viewport_rect().width()).min(560.0);
-    egui::Panel::left("lever")
-        .default_size(panel_width)
-        .show(&mut viewport, |ui| {
-            match car {
-                Some(car) => {
-                    ui.heading(format!("{} driveline", car.driveline.kind()));
-                    lever_panel(ui, &car.driveline);
-                }
-                None => {
-                    ui.heading("restarting...");
-                }
-            }
-            ui.separator();
-            // `span`: the y range always shown, so numerical noise around zero is not blown up
-            // to fill the strip
-            let plot = |ui: &mut egui::Ui, id: &str, span: Option<[f64; 2]>, lines: Vec<Line>| {
-                let mut p = Plot::new(id.to_string())
-                    .height(120.0)
-                    .legend(Legend::default());
-                if let Some([lo, hi]) = span {
-                    p = p.include_y(lo).include_y(hi);
-                }
-                p.show(ui, |p| {
-                    for l in lines {
-                        p.line(l);
+    if !super::ab::on("nopanel") {
+        egui::Panel::left("lever")
+            .default_size(panel_width)
+            .show(&mut viewport, |ui| {
+                match car {
+                    Some(car) => {
+                        ui.heading(format!("{} driveline", car.driveline.kind()));
+                        lever_panel(ui, &car.driveline);
                     }
-                });
-            };
-            ui.label("wheel speeds (rad/s)");
-            plot(
-                ui,
-                "omega",
-                None,
-                ["fl", "fr", "rl", "rr"]
-                    .iter()
-                    .enumerate()
-                    .map(|(k, n)| strip(recent, max_points, n, move |s| s.wheels[k].omega_radps))
-                    .collect(),
-            );
-            ui.label("traction Fx and normal load Fz, rear (N)");
-            plot(
-                ui,
-                "forces",
-                None,
-                vec![
-                    strip(recent, max_points, "rl Fx", |s| s.wheels[2].fx_n),
-                    strip(recent, max_points, "rr Fx", |s| s.wheels[3].fx_n),
-                    strip(recent, max_points, "rl Fz", |s| s.wheels[2].fz_n),
-                    strip(recent, max_points, "rr Fz", |s| s.wheels[3].fz_n),
-                ],
-            );
-            ui.label(
-                "yaw rate and the controller's reference r_ref (deg/s), lateral acceleration \
+                    None => {
+                        ui.heading("restarting...");
+                    }
+                }
+                ui.separator();
+                // `span`: the y range always shown, so numerical noise around zero is not blown up
+                // to fill the strip
+                let plot =
+                    |ui: &mut egui::Ui, id: &str, span: Option<[f64; 2]>, lines: Vec<Line>| {
+                        let mut p = Plot::new(id.to_string())
+                            .height(120.0)
+                            .legend(Legend::default());
+                        if let Some([lo, hi]) = span {
+                            p = p.include_y(lo).include_y(hi);
+                        }
+                        p.show(ui, |p| {
+                            for l in lines {
+                                p.line(l);
+                            }
+                        });
+                    };
+                ui.label("wheel speeds (rad/s)");
+                plot(
+                    ui,
+                    "omega",
+                    None,
+                    ["fl", "fr", "rl", "rr"]
+                        .iter()
+                        .enumerate()
+                        .map(|(k, n)| {
+                            strip(recent, max_points, n, move |s| s.wheels[k].omega_radps)
+                        })
+                        .collect(),
+                );
+                ui.label("traction Fx and normal load Fz, rear (N)");
+                plot(
+                    ui,
+                    "forces",
+                    None,
+                    vec![
+                        strip(recent, max_points, "rl Fx", |s| s.wheels[2].fx_n),
+                        strip(recent, max_points, "rr Fx", |s| s.wheels[3].fx_n),
+                        strip(recent, max_points, "rl Fz", |s| s.wheels[2].fz_n),
+                        strip(recent, max_points, "rr Fz", |s| s.wheels[3].fz_n),
+                    ],
+                );
+                ui.label(
+                    "yaw rate and the controller's reference r_ref (deg/s), lateral acceleration \
                  (m/s^2), actuator torque / 10 (N m)",
-            );
-            plot(
-                ui,
-                "yaw",
-                Some([-1.0, 1.0]),
-                vec![
-                    strip(recent, max_points, "yaw rate", |s| s.yaw_rate_degps),
-                    strip(recent, max_points, "r_ref", |s| s.yaw_rate_ref_degps),
-                    strip(recent, max_points, "a_y", |s| s.lateral_accel_mps2),
-                    strip(recent, max_points, "act1 / 10", |s| {
-                        s.actuators[0].torque_nm / 10.0
-                    }),
-                    strip(recent, max_points, "act2 / 10", |s| {
-                        s.actuators[1].torque_nm / 10.0
-                    }),
-                ],
-            );
-            ui.label("trajectory (m)");
-            Plot::new("map")
-                .height(200.0)
-                .data_aspect(1.0)
-                .show(ui, |p| {
-                    p.line(Line::new(
-                        "path",
-                        PlotPoints::from_iter(plots.path.iter().copied()),
-                    ));
-                });
-        });
+                );
+                plot(
+                    ui,
+                    "yaw",
+                    Some([-1.0, 1.0]),
+                    vec![
+                        strip(recent, max_points, "yaw rate", |s| s.yaw_rate_degps),
+                        strip(recent, max_points, "r_ref", |s| s.yaw_rate_ref_degps),
+                        strip(recent, max_points, "a_y", |s| s.lateral_accel_mps2),
+                        strip(recent, max_points, "act1 / 10", |s| {
+                            s.actuators[0].torque_nm / 10.0
+                        }),
+                        strip(recent, max_points, "act2 / 10", |s| {
+                            s.actuators[1].torque_nm / 10.0
+                        }),
+                    ],
+                );
+                ui.label("trajectory (m)");
+                Plot::new("map")
+                    .height(200.0)
+                    .data_aspect(1.0)
+                    .show(ui, |p| {
+                        p.line(Line::new(
+                            "path",
+                            PlotPoints::from_iter(plots.path.iter().copied()),
+                        ));
+                    });
+            });
+    }
     // the 3-D view fills what the panel leaves
     super::view::paint(ctx, &mut view, viewport.available_rect_before_wrap());
 
@@ -256,7 +275,10 @@ fn draw_panels(
         .get(&FrameTimeDiagnosticsPlugin::FPS)
         .and_then(|d| d.smoothed())
         .unwrap_or(0.0);
-    egui::Window::new("HUD")
+    if super::ab::on("nohud") {
+        return Ok(());
+    }
+    let hud = egui::Window::new("HUD")
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
         .resizable(false)
         .show(ctx, |ui| {
@@ -335,6 +357,9 @@ fn draw_panels(
                 );
             }
         });
+    if let Some(hud) = hud {
+        hud_bottom.0 = hud.response.rect.bottom();
+    }
     egui::Window::new("Keys")
         .anchor(egui::Align2::RIGHT_BOTTOM, [-10.0, -10.0])
         .default_open(false)
