@@ -9,9 +9,6 @@ const SOURCE: &str = include_str!("egui_lean.wgsl");
 
 /// Replaces bevy_egui's shader asset with the lean one (same handle, so its pipeline uses it).
 pub fn plugin(app: &mut App) {
-    if super::ab::on("origegui") {
-        return;
-    }
     app.add_systems(Startup, replace_shader);
 }
 

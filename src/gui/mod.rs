@@ -6,7 +6,6 @@
 //! outside the fixed loop, then the car's drawn pose, then the camera that follows it, then the
 //! views drawn from both, so a frame never shows the camera a frame behind the car.
 
-mod ab;
 mod camera;
 mod controls;
 mod course;
@@ -117,7 +116,6 @@ impl Plugin for GuiPlugin {
                 },
                 view::plugin,
                 history::plugin,
-                ab::plugin,
                 egui_shader::plugin,
                 flat_material::plugin,
             ))
@@ -176,21 +174,14 @@ pub fn run_window(
         Some(p) => WindowMode::Replay(Box::new(p)),
         None => WindowMode::Drive,
     };
-    app.add_plugins(
-        DefaultPlugins
-            .set(WindowPlugin {
-                primary_window: Some(Window {
-                    title,
-                    resolution: options.size.initial(),
-                    ..default()
-                }),
-                ..default()
-            })
-            .set(bevy::render::RenderPlugin {
-                render_creation: render_creation(),
-                ..default()
-            }),
-    )
+    app.add_plugins(DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title,
+            resolution: options.size.initial(),
+            ..default()
+        }),
+        ..default()
+    }))
     .add_plugins(SimPlugin {
         settings: SimSettings::new(scene),
         car,
@@ -198,31 +189,4 @@ pub fn run_window(
     .add_plugins(ReplayPlugin)
     .add_plugins(GuiPlugin { options, mode });
     app.run()
-}
-
-/// TEMPORARY (A/B `nocompute`): a device without compute on a software rasterizer, so Bevy falls
-/// back to CPU mesh preprocessing and CPU light clustering.
-fn render_creation() -> bevy::render::settings::RenderCreation {
-    use bevy::render::renderer::initialize_renderer;
-    use bevy::render::settings::{Backends, RenderCreation, WgpuSettings};
-    let settings = WgpuSettings::default();
-    if !ab::on("nocompute") {
-        return RenderCreation::Automatic(Box::new(settings));
-    }
-    let backends = settings.backends.unwrap_or(Backends::all());
-    let probe = bevy::tasks::block_on(initialize_renderer(backends, None, &settings));
-    let limits = probe.3.limits();
-    drop(probe);
-    let constrained = WgpuSettings {
-        constrained_limits: Some(bevy::render::render_resource::WgpuLimits {
-            max_compute_workgroup_size_x: 0,
-            ..limits
-        }),
-        ..settings
-    };
-    RenderCreation::Manual(bevy::tasks::block_on(initialize_renderer(
-        backends,
-        None,
-        &constrained,
-    )))
 }

@@ -118,6 +118,13 @@ fn shadows_follow_quality(
     }
 }
 
+/// A grid line's opacity at `distance_m` from the car: its own (`base`) up to
+/// [`GRID_FADE_START_M`], falling linearly to nothing at [`GRID_REACH_M`].
+fn grid_alpha(base: f32, distance_m: f32) -> f32 {
+    let fade = 1.0 - (distance_m - GRID_FADE_START_M) / (GRID_REACH_M - GRID_FADE_START_M);
+    base * fade.clamp(0.0, 1.0)
+}
+
 /// The asphalt lit by the sun and the sky (PBR), at Medium and High.
 fn lit_pad_material() -> StandardMaterial {
     StandardMaterial {
@@ -150,8 +157,7 @@ fn draw_markings(
     // opacity at a point: the line's own, faded with the point's distance from the car
     let faded = |base: f32, p: Vec3| {
         let d = Vec2::new(p.x - centre.x, p.z - centre.z).length();
-        let fade = 1.0 - (d - GRID_FADE_START_M) / (GRID_REACH_M - GRID_FADE_START_M);
-        Color::srgba(1.0, 1.0, 1.0, base * fade.clamp(0.0, 1.0))
+        Color::srgba(1.0, 1.0, 1.0, grid_alpha(base, d))
     };
     for k in -steps..=steps {
         let off = k as f32 * GRID_M;
@@ -195,4 +201,74 @@ fn draw_markings(
         .take(4000)
         .map(|s| Vec3::new(s.x_m as f32, 0.03, -s.y_m as f32));
     gizmos.linestrip(trail, Color::srgb(0.1, 0.9, 1.0));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_lines_fade_out_with_distance_from_the_car() {
+        let base = 0.55;
+        assert_eq!(grid_alpha(base, 0.0), base);
+        assert_eq!(grid_alpha(base, GRID_FADE_START_M), base);
+        let mid = 0.5 * (GRID_FADE_START_M + GRID_REACH_M);
+        assert!((grid_alpha(base, mid) - 0.5 * base).abs() < 1e-6);
+        assert_eq!(grid_alpha(base, GRID_REACH_M), 0.0);
+        assert_eq!(grid_alpha(base, 1.0e4), 0.0);
+        let mut last = base;
+        for k in 0..=200 {
+            let a = grid_alpha(base, k as f32);
+            assert!(a <= last, "not fading at {k} m");
+            last = a;
+        }
+    }
+
+    fn pad_app(quality: Quality) -> App {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+            .init_asset::<Mesh>()
+            .init_asset::<StandardMaterial>()
+            .init_asset::<FlatMaterial>()
+            .insert_resource(quality)
+            .add_systems(Startup, spawn_pad)
+            .add_systems(Update, shadows_follow_quality);
+        app.update();
+        app
+    }
+
+    /// (flat, lit) materials on the pad.
+    fn pad_materials(app: &mut App) -> (Option<LinearRgba>, bool) {
+        let world = app.world_mut();
+        let mut q = world.query_filtered::<(
+            Option<&MeshMaterial3d<FlatMaterial>>,
+            Option<&MeshMaterial3d<StandardMaterial>>,
+        ), With<PadMesh>>();
+        let (flat, lit) = q.single(world).unwrap();
+        let flat = flat.map(|m| {
+            world
+                .resource::<Assets<FlatMaterial>>()
+                .get(&m.0)
+                .unwrap()
+                .color
+        });
+        (flat, lit.is_some())
+    }
+
+    #[test]
+    fn the_pad_is_one_flat_colour_at_low_lit_above_and_follows_a_live_switch() {
+        let mut app = pad_app(Quality::Low);
+        assert_eq!(pad_materials(&mut app), (Some(UNLIT_PAD.into()), false));
+        for (q, flat) in [
+            (Quality::Medium, false),
+            (Quality::Low, true),
+            (Quality::High, false),
+        ] {
+            *app.world_mut().resource_mut::<Quality>() = q;
+            app.update();
+            let (f, lit) = pad_materials(&mut app);
+            assert_eq!((f.is_some(), lit), (flat, !flat), "{q:?}");
+        }
+        assert_eq!(pad_materials(&mut pad_app(Quality::High)), (None, true));
+    }
 }

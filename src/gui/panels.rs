@@ -179,93 +179,88 @@ fn draw_panels(
             .max_rect(ctx.viewport_rect()),
     );
     let panel_width = (PANEL_SHARE * ctx.viewport_rect().width()).min(560.0);
-    if !super::ab::on("nopanel") {
-        egui::Panel::left("lever")
-            .default_size(panel_width)
-            .show(&mut viewport, |ui| {
-                match car {
-                    Some(car) => {
-                        ui.heading(format!("{} driveline", car.driveline.kind()));
-                        lever_panel(ui, &car.driveline);
-                    }
-                    None => {
-                        ui.heading("restarting...");
-                    }
+    egui::Panel::left("lever")
+        .default_size(panel_width)
+        .show(&mut viewport, |ui| {
+            match car {
+                Some(car) => {
+                    ui.heading(format!("{} driveline", car.driveline.kind()));
+                    lever_panel(ui, &car.driveline);
                 }
-                ui.separator();
-                // `span`: the y range always shown, so numerical noise around zero is not blown up
-                // to fill the strip
-                let plot =
-                    |ui: &mut egui::Ui, id: &str, span: Option<[f64; 2]>, lines: Vec<Line>| {
-                        let mut p = Plot::new(id.to_string())
-                            .height(120.0)
-                            .legend(Legend::default());
-                        if let Some([lo, hi]) = span {
-                            p = p.include_y(lo).include_y(hi);
-                        }
-                        p.show(ui, |p| {
-                            for l in lines {
-                                p.line(l);
-                            }
-                        });
-                    };
-                ui.label("wheel speeds (rad/s)");
-                plot(
-                    ui,
-                    "omega",
-                    None,
-                    ["fl", "fr", "rl", "rr"]
-                        .iter()
-                        .enumerate()
-                        .map(|(k, n)| {
-                            strip(recent, max_points, n, move |s| s.wheels[k].omega_radps)
-                        })
-                        .collect(),
-                );
-                ui.label("traction Fx and normal load Fz, rear (N)");
-                plot(
-                    ui,
-                    "forces",
-                    None,
-                    vec![
-                        strip(recent, max_points, "rl Fx", |s| s.wheels[2].fx_n),
-                        strip(recent, max_points, "rr Fx", |s| s.wheels[3].fx_n),
-                        strip(recent, max_points, "rl Fz", |s| s.wheels[2].fz_n),
-                        strip(recent, max_points, "rr Fz", |s| s.wheels[3].fz_n),
-                    ],
-                );
-                ui.label(
-                    "yaw rate and the controller's reference r_ref (deg/s), lateral acceleration \
+                None => {
+                    ui.heading("restarting...");
+                }
+            }
+            ui.separator();
+            // `span`: the y range always shown, so numerical noise around zero is not blown up
+            // to fill the strip
+            let plot = |ui: &mut egui::Ui, id: &str, span: Option<[f64; 2]>, lines: Vec<Line>| {
+                let mut p = Plot::new(id.to_string())
+                    .height(120.0)
+                    .legend(Legend::default());
+                if let Some([lo, hi]) = span {
+                    p = p.include_y(lo).include_y(hi);
+                }
+                p.show(ui, |p| {
+                    for l in lines {
+                        p.line(l);
+                    }
+                });
+            };
+            ui.label("wheel speeds (rad/s)");
+            plot(
+                ui,
+                "omega",
+                None,
+                ["fl", "fr", "rl", "rr"]
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| strip(recent, max_points, n, move |s| s.wheels[k].omega_radps))
+                    .collect(),
+            );
+            ui.label("traction Fx and normal load Fz, rear (N)");
+            plot(
+                ui,
+                "forces",
+                None,
+                vec![
+                    strip(recent, max_points, "rl Fx", |s| s.wheels[2].fx_n),
+                    strip(recent, max_points, "rr Fx", |s| s.wheels[3].fx_n),
+                    strip(recent, max_points, "rl Fz", |s| s.wheels[2].fz_n),
+                    strip(recent, max_points, "rr Fz", |s| s.wheels[3].fz_n),
+                ],
+            );
+            ui.label(
+                "yaw rate and the controller's reference r_ref (deg/s), lateral acceleration \
                  (m/s^2), actuator torque / 10 (N m)",
-                );
-                plot(
-                    ui,
-                    "yaw",
-                    Some([-1.0, 1.0]),
-                    vec![
-                        strip(recent, max_points, "yaw rate", |s| s.yaw_rate_degps),
-                        strip(recent, max_points, "r_ref", |s| s.yaw_rate_ref_degps),
-                        strip(recent, max_points, "a_y", |s| s.lateral_accel_mps2),
-                        strip(recent, max_points, "act1 / 10", |s| {
-                            s.actuators[0].torque_nm / 10.0
-                        }),
-                        strip(recent, max_points, "act2 / 10", |s| {
-                            s.actuators[1].torque_nm / 10.0
-                        }),
-                    ],
-                );
-                ui.label("trajectory (m)");
-                Plot::new("map")
-                    .height(200.0)
-                    .data_aspect(1.0)
-                    .show(ui, |p| {
-                        p.line(Line::new(
-                            "path",
-                            PlotPoints::from_iter(plots.path.iter().copied()),
-                        ));
-                    });
-            });
-    }
+            );
+            plot(
+                ui,
+                "yaw",
+                Some([-1.0, 1.0]),
+                vec![
+                    strip(recent, max_points, "yaw rate", |s| s.yaw_rate_degps),
+                    strip(recent, max_points, "r_ref", |s| s.yaw_rate_ref_degps),
+                    strip(recent, max_points, "a_y", |s| s.lateral_accel_mps2),
+                    strip(recent, max_points, "act1 / 10", |s| {
+                        s.actuators[0].torque_nm / 10.0
+                    }),
+                    strip(recent, max_points, "act2 / 10", |s| {
+                        s.actuators[1].torque_nm / 10.0
+                    }),
+                ],
+            );
+            ui.label("trajectory (m)");
+            Plot::new("map")
+                .height(200.0)
+                .data_aspect(1.0)
+                .show(ui, |p| {
+                    p.line(Line::new(
+                        "path",
+                        PlotPoints::from_iter(plots.path.iter().copied()),
+                    ));
+                });
+        });
     // the 3-D view fills what the panel leaves
     super::view::paint(ctx, &mut view, viewport.available_rect_before_wrap());
 
@@ -275,9 +270,6 @@ fn draw_panels(
         .get(&FrameTimeDiagnosticsPlugin::FPS)
         .and_then(|d| d.smoothed())
         .unwrap_or(0.0);
-    if super::ab::on("nohud") {
-        return Ok(());
-    }
     let hud = egui::Window::new("HUD")
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
         .resizable(false)

@@ -45,6 +45,9 @@ pub struct QualityKnobs {
     /// At most this many points per plotted line (each segment is a few triangles for the
     /// renderer to set up; 200 over a 10 s strip is still one every 2-3 pixels of the panel).
     pub max_plot_points: usize,
+    /// Drop shadows under egui's windows (the HUD, Controls, Keys): a blurred rectangle drawn
+    /// under each, more pixels to blend.
+    pub ui_shadows: bool,
 }
 
 impl Quality {
@@ -80,6 +83,7 @@ impl Quality {
                 render_scale: 0.5,
                 plot_interval_s: 0.25,
                 max_plot_points: 200,
+                ui_shadows: false,
             },
             Quality::Medium => QualityKnobs {
                 shadows: true,
@@ -89,6 +93,7 @@ impl Quality {
                 render_scale: 0.75,
                 plot_interval_s: 0.1,
                 max_plot_points: 400,
+                ui_shadows: true,
             },
             Quality::High => QualityKnobs {
                 shadows: true,
@@ -98,6 +103,7 @@ impl Quality {
                 render_scale: 1.0,
                 plot_interval_s: 0.0,
                 max_plot_points: 600,
+                ui_shadows: true,
             },
         }
     }
@@ -166,7 +172,8 @@ impl Plugin for QualityPlugin {
         };
         app.insert_resource(quality)
             .insert_resource(QualityReason(reason))
-            .add_systems(Update, cycle_key.in_set(WindowSet::Input));
+            .add_systems(Update, cycle_key.in_set(WindowSet::Input))
+            .add_systems(bevy_egui::EguiPrimaryContextPass, ui_follows_quality);
         if self.request == QualityRequest::Auto {
             app.add_systems(PreStartup, choose_from_adapter);
         } else {
@@ -188,6 +195,39 @@ fn choose_from_adapter(
         reason.0 = why;
     }
     info!("quality {} ({})", quality.label(), reason.0);
+}
+
+/// egui's window shadows follow the quality (set when it changes: an egui-wide option, kept by
+/// the context).
+fn ui_follows_quality(
+    mut contexts: bevy_egui::EguiContexts,
+    quality: Res<Quality>,
+    mut applied: Local<Option<Quality>>,
+) -> Result {
+    if *applied == Some(*quality) {
+        return Ok(());
+    }
+    let knobs = quality.knobs();
+    let ctx = contexts.ctx_mut()?;
+    ctx.global_style_mut(|s| {
+        let shadow = |on: bool, default: bevy_egui::egui::Shadow| {
+            if on {
+                default
+            } else {
+                bevy_egui::egui::Shadow::NONE
+            }
+        };
+        // the theme's own shadows when on
+        let theme = if s.visuals.dark_mode {
+            bevy_egui::egui::Visuals::dark()
+        } else {
+            bevy_egui::egui::Visuals::light()
+        };
+        s.visuals.window_shadow = shadow(knobs.ui_shadows, theme.window_shadow);
+        s.visuals.popup_shadow = shadow(knobs.ui_shadows, theme.popup_shadow);
+    });
+    *applied = Some(*quality);
+    Ok(())
 }
 
 /// G cycles the quality.
@@ -260,6 +300,7 @@ mod tests {
             assert!(lo.max_plot_points <= hi.max_plot_points);
             assert!(!lo.shadows || hi.shadows);
             assert!(!lo.lit_pad || hi.lit_pad);
+            assert!(!lo.ui_shadows || hi.ui_shadows);
         }
     }
 }

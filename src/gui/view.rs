@@ -49,11 +49,12 @@ pub(super) fn setup_view(
     mut images: ResMut<Assets<Image>>,
     mut textures: ResMut<EguiUserTextures>,
 ) {
-    let mut img = Image::new_target_texture(16, 16, TextureFormat::Bgra8UnormSrgb, None);
-    if super::ab::on("nearest") {
-        img.sampler = bevy::image::ImageSampler::nearest();
-    }
-    let image = images.add(img);
+    let image = images.add(Image::new_target_texture(
+        16,
+        16,
+        TextureFormat::Bgra8UnormSrgb,
+        None,
+    ));
     let texture = textures.add_image(EguiTextureHandle::Strong(image.clone()));
     commands.insert_resource(View3d {
         image,
@@ -91,9 +92,6 @@ pub fn texture_size(size_points: egui::Vec2, pixels_per_point: f32, scale: f32) 
 pub(super) fn paint(ctx: &egui::Context, view: &mut View3d, rect: egui::Rect) {
     view.rect = Some(rect);
     view.pixels_per_point = ctx.pixels_per_point();
-    if super::ab::on("noimage") {
-        return;
-    }
     ctx.layer_painter(egui::LayerId::background()).image(
         view.texture,
         rect,
@@ -111,7 +109,7 @@ fn resize_view(view: Res<View3d>, quality: Res<Quality>, mut images: ResMut<Asse
     let want = texture_size(
         rect.size(),
         view.pixels_per_point,
-        super::ab::scale().unwrap_or(quality.knobs().render_scale),
+        quality.knobs().render_scale,
     );
     let Some(image) = images.get(&view.image) else {
         return;
