@@ -121,11 +121,11 @@ fn report_number(report: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("no {key:?} in {report}"))
 }
 
-/// The floor at Low on llvmpipe at 1280x720. The window is built for 15 fps there but does not
-/// reach it yet (issue 14 is open): it drew 4.7 fps while a build shared the 2 cores and 3.7 fps
-/// at load average 11-15. The floor sits below those, so a shared machine passes, and well above
-/// the 1.0-1.6 fps the window drew before it had a quality setting, so a change back to that
-/// fails. Raise it to half the target (7.5 fps) once the target is met.
+/// The floor at Low on llvmpipe at 1280x720. The window is built for 15 fps there; on this 2-core
+/// machine shared with three other builds (load average 7-10) it drew 6.7-12.8 fps at Low (78-149
+/// ms a frame) and before issue 14's work 1.0-1.6 fps. The floor sits below the loaded figures, so
+/// a shared machine passes, and above the 1.0-1.6 fps of before, so a change back to that fails.
+/// Half the target (7.5 fps) is not yet well below what a loaded machine gives, so not yet.
 const MIN_FPS_LOW_1280X720: f64 = 3.0;
 
 #[test]
