@@ -74,8 +74,8 @@ fn control_panel(
     mut source: ResMut<CommandSource>,
     mut command: ResMut<DriveCommand>,
     mut manual: ResMut<Manual>,
-    cars: Query<&Car>,
-    hud_bottom: Res<super::panels::HudBottom>,
+    // the HUD's bottom: the Controls window starts below it
+    (cars, hud_bottom): (Query<&Car>, Res<super::panels::HudBottom>),
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     let control_status = cars
