@@ -9,7 +9,9 @@
 mod camera;
 mod controls;
 mod course;
+mod egui_shader;
 mod file_browser;
+mod flat_material;
 mod gamepad;
 mod history;
 mod input;
@@ -114,6 +116,8 @@ impl Plugin for GuiPlugin {
                 },
                 view::plugin,
                 history::plugin,
+                egui_shader::plugin,
+                flat_material::plugin,
             ))
             .add_plugins((
                 pad::plugin,

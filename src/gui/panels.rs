@@ -35,7 +35,21 @@ pub fn plugin(app: &mut App) {
     if !app.is_plugin_added::<FrameTimeDiagnosticsPlugin>() {
         app.add_plugins(FrameTimeDiagnosticsPlugin::default());
     }
-    app.add_systems(EguiPrimaryContextPass, draw_panels);
+    app.init_resource::<HudBottom>()
+        .add_systems(EguiPrimaryContextPass, draw_panels);
+}
+
+/// Where the HUD window ended last frame (egui points from the top), so the Controls window
+/// below it starts under the HUD's last line however many lines the HUD has (a fixed offset let
+/// a two-line quality reason push the physics line behind the Controls button).
+#[derive(Resource, Debug, Clone, Copy)]
+pub struct HudBottom(pub f32);
+
+impl Default for HudBottom {
+    /// About the HUD's height with one line per row, before it was first drawn.
+    fn default() -> Self {
+        HudBottom(200.0)
+    }
 }
 
 /// Every `n`-th of `len` items so that at most `max_points` remain (the quality's
@@ -96,7 +110,7 @@ fn draw_panels(
     cars: Query<&Car>,
     history: Res<WindowHistory>,
     quality_res: (ResMut<Quality>, ResMut<QualityReason>),
-    mut view: ResMut<View3d>,
+    (mut view, mut hud_bottom): (ResMut<View3d>, ResMut<HudBottom>),
     settings: Res<SimSettings>,
     status: Res<SimStatus>,
     command: Res<DriveCommand>,
@@ -256,7 +270,7 @@ fn draw_panels(
         .get(&FrameTimeDiagnosticsPlugin::FPS)
         .and_then(|d| d.smoothed())
         .unwrap_or(0.0);
-    egui::Window::new("HUD")
+    let hud = egui::Window::new("HUD")
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
         .resizable(false)
         .show(ctx, |ui| {
@@ -335,6 +349,9 @@ fn draw_panels(
                 );
             }
         });
+    if let Some(hud) = hud {
+        hud_bottom.0 = hud.response.rect.bottom();
+    }
     egui::Window::new("Keys")
         .anchor(egui::Align2::RIGHT_BOTTOM, [-10.0, -10.0])
         .default_open(false)
