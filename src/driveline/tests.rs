@@ -703,6 +703,35 @@ fn every_driveline_as_in_the_car() -> Vec<Driveline> {
         .collect()
 }
 
+/// Every driveline as the car builds it, at four rolling speeds from standstill to speed, with
+/// tire-like load slopes and a drive torque of `80 case + drive_offset_nm`, in every stuck set of
+/// its friction elements: `f(driveline, rolling speed, shaft speeds, loads, stuck set)`.
+fn each_kkt_case(
+    drive_offset_nm: f64,
+    mut f: impl FnMut(&mut Driveline, f64, &[f64], &[LinearLoad], &[usize]),
+) {
+    for mut d in every_driveline_as_in_the_car() {
+        let n = d.network.shaft_count();
+        let elements = d.network.friction.len();
+        for (case, w_in) in [0.0, 3.0, 40.0, 150.0].into_iter().enumerate() {
+            d.set_rolling_speed(w_in);
+            let w = d.speeds_radps.clone();
+            let mut loads = vec![LinearLoad::default(); n];
+            loads[d.drive.0] = LinearLoad::constant(80.0 * case as f64 + drive_offset_nm);
+            for (j, wh) in d.wheels.into_iter().enumerate() {
+                loads[wh.0] = LinearLoad {
+                    torque_nm: -30.0 - (5.0 + j as f64) * w[wh.0],
+                    slope_nm_per_radps: -2e3 * case as f64,
+                };
+            }
+            for set in 0..1usize << elements {
+                let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
+                f(&mut d, w_in, &w, &loads, &stuck);
+            }
+        }
+    }
+}
+
 /// The structured LU's KKT solution (the full system, not the reduced one) equals the dense LU
 /// port's (the solver as it was, itself
 /// nalgebra's LU bit for bit) exactly, to the last bit (tolerance 0), for every driveline, every
@@ -713,44 +742,27 @@ fn every_driveline_as_in_the_car() -> Vec<Driveline> {
 fn the_structured_lu_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck_set() {
     let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     let mut compared = 0;
-    for mut d in every_driveline_as_in_the_car() {
-        let n = d.network.shaft_count();
-        let elements = d.network.friction.len();
-        for (case, w_in) in [0.0, 3.0, 40.0, 150.0].into_iter().enumerate() {
-            d.set_rolling_speed(w_in);
-            let w = d.speeds_radps.clone();
-            let mut loads = vec![LinearLoad::default(); n];
-            loads[d.drive.0] = LinearLoad::constant(80.0 * case as f64);
-            for (j, wh) in d.wheels.into_iter().enumerate() {
-                loads[wh.0] = LinearLoad {
-                    torque_nm: -30.0 - (5.0 + j as f64) * w[wh.0],
-                    slope_nm_per_radps: -2e3 * case as f64,
-                };
-            }
-            for set in 0..1usize << elements {
-                let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
-                let dense = d
-                    .network
-                    .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
-                let dense = (dense.0, dense.1);
-                let structured = d
-                    .network
-                    .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::FullLu);
-                let structured = (structured.0, structured.1);
-                assert_eq!(structured.1, dense.1, "{} {stuck:?}: failed", d.kind());
-                assert!(!dense.1, "{} {stuck:?}: no solution", d.kind());
-                assert_eq!(
-                    bits(&structured.0),
-                    bits(&dense.0),
-                    "{} at {w_in} rad/s, stuck {stuck:?}: {:?} vs {:?}",
-                    d.kind(),
-                    structured.0,
-                    dense.0
-                );
-                compared += 1;
-            }
-        }
-    }
+    each_kkt_case(0.0, |d, w_in, w, loads, stuck| {
+        let dense = d
+            .network
+            .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+        let dense = (dense.0, dense.1);
+        let structured = d
+            .network
+            .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::FullLu);
+        let structured = (structured.0, structured.1);
+        assert_eq!(structured.1, dense.1, "{} {stuck:?}: failed", d.kind());
+        assert!(!dense.1, "{} {stuck:?}: no solution", d.kind());
+        assert_eq!(
+            bits(&structured.0),
+            bits(&dense.0),
+            "{} at {w_in} rad/s, stuck {stuck:?}: {:?} vs {:?}",
+            d.kind(),
+            structured.0,
+            dense.0
+        );
+        compared += 1;
+    });
     // 5 drivelines x 4 speeds; SA and OD one stuck set each, the three TVDs four
     assert_eq!(compared, 4 * (1 + 1 + 4 * 3));
 }
@@ -852,49 +864,32 @@ fn relative_gap(x: &[f64], y: &[f64]) -> f64 {
 #[test]
 fn the_reduced_kkt_solve_matches_the_dense_lu_for_every_driveline_and_stuck_set() {
     let (mut reduced_count, mut fallback_count, mut worst) = (0, 0, 0.0_f64);
-    for mut d in every_driveline_as_in_the_car() {
-        let n = d.network.shaft_count();
-        let elements = d.network.friction.len();
-        for (case, w_in) in [0.0, 3.0, 40.0, 150.0].into_iter().enumerate() {
-            d.set_rolling_speed(w_in);
-            let w = d.speeds_radps.clone();
-            let mut loads = vec![LinearLoad::default(); n];
-            loads[d.drive.0] = LinearLoad::constant(80.0 * case as f64 + 5.0);
-            for (j, wh) in d.wheels.into_iter().enumerate() {
-                loads[wh.0] = LinearLoad {
-                    torque_nm: -30.0 - (5.0 + j as f64) * w[wh.0],
-                    slope_nm_per_radps: -2e3 * case as f64,
-                };
-            }
-            for set in 0..1usize << elements {
-                let stuck: Vec<usize> = (0..elements).filter(|e| set >> e & 1 == 1).collect();
-                let (dense, dense_failed, _) =
-                    d.network
-                        .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
-                let (x, failed, reduced) =
-                    d.network
-                        .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::Default);
-                assert!(!failed && !dense_failed, "{} {stuck:?}", d.kind());
-                let gap = relative_gap(&x, &dense);
-                assert!(
-                    gap <= REDUCED_SOLVE_TOLERANCE,
-                    "{} at {w_in} rad/s, stuck {stuck:?}: {gap:e}\n{x:?}\n{dense:?}",
-                    d.kind()
-                );
-                worst = worst.max(gap);
-                if reduced {
-                    reduced_count += 1;
-                } else {
-                    assert!(
-                        !stuck.is_empty(),
-                        "{} {stuck:?}: the reduced system did not answer",
-                        d.kind()
-                    );
-                    fallback_count += 1;
-                }
-            }
+    each_kkt_case(5.0, |d, w_in, w, loads, stuck| {
+        let (dense, dense_failed, _) =
+            d.network
+                .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+        let (x, failed, reduced) =
+            d.network
+                .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::Default);
+        assert!(!failed && !dense_failed, "{} {stuck:?}", d.kind());
+        let gap = relative_gap(&x, &dense);
+        assert!(
+            gap <= REDUCED_SOLVE_TOLERANCE,
+            "{} at {w_in} rad/s, stuck {stuck:?}: {gap:e}\n{x:?}\n{dense:?}",
+            d.kind()
+        );
+        worst = worst.max(gap);
+        if reduced {
+            reduced_count += 1;
+        } else {
+            assert!(
+                !stuck.is_empty(),
+                "{} {stuck:?}: the reduced system did not answer",
+                d.kind()
+            );
+            fallback_count += 1;
         }
-    }
+    });
     // 56 solves, 20 of them with nothing stuck, which the reduced system must answer
     assert!(
         reduced_count >= 20,
