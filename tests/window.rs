@@ -121,12 +121,12 @@ fn report_number(report: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("no {key:?} in {report}"))
 }
 
-/// The floor at Low on llvmpipe at 1280x720. The window is built for 15 fps there; on this 2-core
-/// machine shared with three other builds (load average 7-10) it drew 6.7-12.8 fps at Low (78-149
-/// ms a frame) and before issue 14's work 1.0-1.6 fps. The floor sits below the loaded figures, so
-/// a shared machine passes, and above the 1.0-1.6 fps of before, so a change back to that fails.
-/// Half the target (7.5 fps) is not yet well below what a loaded machine gives, so not yet.
-const MIN_FPS_LOW_1280X720: f64 = 3.0;
+/// The floor at Low on llvmpipe at 1280x720: half the 15 fps target, as issue 14 asks. On this
+/// 2-core machine, quiet (load 1.9), the window draws 20.4 fps there (49 ms a frame, p95 62 ms);
+/// with three other builds sharing the cores (load 7-10) it drew 6.7-12.8 fps; before issue 14's
+/// work 1.0-1.6 fps. A CI run, which has the machine to itself, passes with room to spare, and a
+/// change that makes the window unusable again fails.
+const MIN_FPS_LOW_1280X720: f64 = 7.5;
 
 #[test]
 fn the_window_renders_the_pad_the_car_and_the_lever_panel_at_low_quality_fast_enough() {
