@@ -745,11 +745,11 @@ fn the_structured_lu_kkt_solve_equals_the_dense_lu_for_every_driveline_and_stuck
     each_kkt_case(0.0, |d, w_in, w, loads, stuck| {
         let dense = d
             .network
-            .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
+            .kkt_solution(w, loads, stuck, 5e-3, KktPath::DenseLu);
         let dense = (dense.0, dense.1);
         let structured = d
             .network
-            .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::FullLu);
+            .kkt_solution(w, loads, stuck, 5e-3, KktPath::FullLu);
         let structured = (structured.0, structured.1);
         assert_eq!(structured.1, dense.1, "{} {stuck:?}: failed", d.kind());
         assert!(!dense.1, "{} {stuck:?}: no solution", d.kind());
@@ -867,10 +867,10 @@ fn the_reduced_kkt_solve_matches_the_dense_lu_for_every_driveline_and_stuck_set(
     each_kkt_case(5.0, |d, w_in, w, loads, stuck| {
         let (dense, dense_failed, _) =
             d.network
-                .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::DenseLu);
-        let (x, failed, reduced) =
-            d.network
-                .kkt_solution(&w, &loads, &stuck, 5e-3, KktPath::Default);
+                .kkt_solution(w, loads, stuck, 5e-3, KktPath::DenseLu);
+        let (x, failed, reduced) = d
+            .network
+            .kkt_solution(w, loads, stuck, 5e-3, KktPath::Default);
         assert!(!failed && !dense_failed, "{} {stuck:?}", d.kind());
         let gap = relative_gap(&x, &dense);
         assert!(
