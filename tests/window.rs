@@ -95,6 +95,8 @@ fn drive_screenshot(
     let shot = dir.join("window.png");
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", &format!("-screen 0 {screen}x24")])
+        // a window that never reaches its screenshot fails the test instead of hanging CI
+        .args(["timeout", "300"])
         .arg(env!("CARGO_BIN_EXE_tvdsim"))
         .args(["drive", scene, "--after", after_s, "--screenshot"])
         .arg(&shot)
@@ -356,4 +358,26 @@ fn a_replay_plays_in_the_window_with_its_timeline_and_matches_the_recording() {
     eprintln!("timeline {timeline:.3} green {green:.4}");
     assert!(timeline > 0.5, "timeline panel {timeline}");
     assert!(green > 0.005, "matching line {green}");
+}
+
+#[test]
+fn a_screenshot_asked_for_after_the_runs_end_is_taken_at_its_end() {
+    if !tools_available(&["xvfb-run"]) {
+        return;
+    }
+    let _window = one_window();
+    let dir = tempfile::tempdir().unwrap();
+    // the scene ends at its duration, 5 s; the window once waited for t = 60 s for ever
+    let (shot, out) = drive_screenshot(
+        dir.path(),
+        "1280x720",
+        "scenes/paper/rav_b1_no_steer.ron",
+        "60",
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("note: the run ended at t = ") && err.contains("before --after 60 s"),
+        "{err}"
+    );
+    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
 }

@@ -8,7 +8,7 @@ use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 
 use super::playback::Playback;
 use super::{DriveOptions, WindowSet};
-use crate::sim::{SimClock, SimSettings};
+use crate::sim::{SimClock, SimSettings, SimStatus};
 
 /// Give up if no frame could be captured within this much wall time after it was requested.
 const CAPTURE_TIMEOUT: Duration = Duration::from_secs(120);
@@ -29,8 +29,7 @@ pub fn plugin(app: &mut App) {
 fn request_capture(
     mut commands: Commands,
     options: Res<DriveOptions>,
-    settings: Res<SimSettings>,
-    clock: Res<SimClock>,
+    (settings, clock, status): (Res<SimSettings>, Res<SimClock>, Res<SimStatus>),
     playback: Option<Res<Playback>>,
     mut capture: ResMut<Capture>,
     mut exit: MessageWriter<AppExit>,
@@ -51,6 +50,18 @@ fn request_capture(
             exit.write(AppExit::error());
         }
         (None, None) if now_s(&settings, &clock, playback.as_deref()) >= Some(options.after_s) => {
+            capture.requested_at = Some(std::time::Instant::now());
+            commands.spawn(Screenshot::primary_window());
+        }
+        // A drive whose run has ended (a stop reason, not a restart's hold) never reaches a later
+        // --after: its time stands still, so waiting would keep the window open for ever.
+        (None, None) if playback.is_none() && status.finished && !status.stop_reason.is_empty() => {
+            eprintln!(
+                "note: the run ended at t = {:.2} s ({}), before --after {} s: capturing its last frame",
+                settings.time_at(clock.tick),
+                status.stop_reason,
+                options.after_s
+            );
             capture.requested_at = Some(std::time::Instant::now());
             commands.spawn(Screenshot::primary_window());
         }
