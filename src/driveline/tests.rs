@@ -732,6 +732,29 @@ fn each_kkt_case(
     }
 }
 
+/// Pulses of brake force at time `t` (s) that lock an actuator at low slip and let it go again:
+/// the two actuators' forces (N), for the stepping tests that follow the stuck set.
+fn pulsed_actuator_forces_n(t: f64) -> (f64, f64) {
+    let f0 = if (t * 2.0).fract() < 0.5 { 9000.0 } else { 0.0 };
+    let f1 = if (t * 1.3).fract() < 0.3 { 6000.0 } else { 0.0 };
+    (f0, f1)
+}
+
+/// The loads beside [`pulsed_actuator_forces_n`]: a drive torque swinging with time and tire-like
+/// wheel loads (drag growing with speed, a steep slope, a side-to-side difference).
+fn pulsed_loads(d: &Driveline, t: f64) -> Vec<LinearLoad> {
+    let mut loads = vec![LinearLoad::default(); d.network.shaft_count()];
+    loads[d.drive.0] = LinearLoad::constant(60.0 * (t * 0.7).sin());
+    for (j, wh) in d.wheels.into_iter().enumerate() {
+        let w = d.speeds_radps[wh.0];
+        loads[wh.0] = LinearLoad {
+            torque_nm: -(20.0 + 10.0 * j as f64) * w.signum() - 2.0 * w,
+            slope_nm_per_radps: -300.0,
+        };
+    }
+    loads
+}
+
 /// The structured LU's KKT solution (the full system, not the reduced one) equals the dense LU
 /// port's (the solver as it was, itself
 /// nalgebra's LU bit for bit) exactly, to the last bit (tolerance 0), for every driveline, every
@@ -783,28 +806,16 @@ fn reused_solver_buffers_follow_every_change_of_the_stuck_set() {
         oracle.network.use_dense_lu_only();
         d.set_rolling_speed(5.0);
         oracle.set_rolling_speed(5.0);
-        let n = d.network.shaft_count();
         let (mut grew, mut shrank) = (0, 0);
         let mut last_stuck = 0;
         for k in 0..3000 {
             let t = k as f64 * 5e-3;
-            // pulses of brake force that lock an actuator at low slip and let it go again
-            let f0 = if (t * 2.0).fract() < 0.5 { 9000.0 } else { 0.0 };
-            let f1 = if (t * 1.3).fract() < 0.3 { 6000.0 } else { 0.0 };
+            let (f0, f1) = pulsed_actuator_forces_n(t);
             for c in [&mut d, &mut oracle] {
                 c.set_actuator_force(0, f0);
                 c.set_actuator_force(1, f1);
             }
-            let mut loads = vec![LinearLoad::default(); n];
-            loads[d.drive.0] = LinearLoad::constant(60.0 * (t * 0.7).sin());
-            for (j, wh) in d.wheels.into_iter().enumerate() {
-                // tire-like: drag growing with speed, a steep slope, a side-to-side difference
-                let w = d.speeds_radps[wh.0];
-                loads[wh.0] = LinearLoad {
-                    torque_nm: -(20.0 + 10.0 * j as f64) * w.signum() - 2.0 * w,
-                    slope_nm_per_radps: -300.0,
-                };
-            }
+            let loads = pulsed_loads(&d, t);
             let r = d.step(&loads, 5e-3).clone();
             let o = oracle.step(&loads, 5e-3).clone();
             assert_eq!(
@@ -908,22 +919,14 @@ fn the_reduced_kkt_solve_matches_the_dense_lu_for_every_driveline_and_stuck_set(
 fn the_reduced_solve_follows_every_change_of_the_stuck_set() {
     for mut d in every_driveline_as_in_the_car() {
         d.set_rolling_speed(5.0);
-        let n = d.network.shaft_count();
         let (mut changes, mut reduced_at_a_change) = (0, 0);
         let mut last: Vec<usize> = Vec::new();
         for k in 0..3000 {
             let t = k as f64 * 5e-3;
-            d.set_actuator_force(0, if (t * 2.0).fract() < 0.5 { 9000.0 } else { 0.0 });
-            d.set_actuator_force(1, if (t * 1.3).fract() < 0.3 { 6000.0 } else { 0.0 });
-            let mut loads = vec![LinearLoad::default(); n];
-            loads[d.drive.0] = LinearLoad::constant(60.0 * (t * 0.7).sin());
-            for (j, wh) in d.wheels.into_iter().enumerate() {
-                let w = d.speeds_radps[wh.0];
-                loads[wh.0] = LinearLoad {
-                    torque_nm: -(20.0 + 10.0 * j as f64) * w.signum() - 2.0 * w,
-                    slope_nm_per_radps: -300.0,
-                };
-            }
+            let (f0, f1) = pulsed_actuator_forces_n(t);
+            d.set_actuator_force(0, f0);
+            d.set_actuator_force(1, f1);
+            let loads = pulsed_loads(&d, t);
             let stuck: Vec<usize> = (0..d.network.friction.len())
                 .filter(|&e| d.network.friction[e].state == SlipState::Stuck)
                 .collect();
