@@ -94,6 +94,8 @@ impl Sample {
     /// Whether every body, wheel and shaft quantity is finite (a run that is not stops as
     /// diverged).
     pub fn is_finite(&self) -> bool {
+        // Plain loops: the same test as a chain of iterators, at a third of its instructions
+        // (it runs once per car and tick).
         let body = [
             self.x_m,
             self.y_m,
@@ -102,14 +104,13 @@ impl Sample {
             self.yaw_rate_degps,
             self.lateral_accel_mps2,
         ];
-        let wheels = self
-            .wheels
-            .iter()
-            .flat_map(|w| [w.fx_n, w.fy_n, w.fz_n, w.omega_radps]);
-        body.into_iter()
-            .chain(wheels)
-            .chain(self.shafts_radps.iter().copied())
-            .all(f64::is_finite)
+        body.iter().all(|x| x.is_finite())
+            && self.wheels.iter().all(|w| {
+                [w.fx_n, w.fy_n, w.fz_n, w.omega_radps]
+                    .iter()
+                    .all(|x| x.is_finite())
+            })
+            && self.shafts_radps.iter().all(|x| x.is_finite())
     }
 }
 
@@ -124,6 +125,25 @@ pub fn sample_car(
     command: &DriveCommand,
     prev: Option<(&Sample, DVec3)>,
 ) -> (Sample, DVec3) {
+    let mut s = Sample::default();
+    let v = sample_car_into(&mut s, t_s, dt_s, car, tf, vel, command, prev);
+    (s, v)
+}
+
+/// [`sample_car`] written into `s`, whose shaft-speed vector is reused: the tick's sample costs
+/// no allocation (a fresh `Sample` a tick was a malloc and a free per car and tick). Every field
+/// of `s` is overwritten. Returns the body's velocity.
+#[allow(clippy::too_many_arguments)]
+fn sample_car_into(
+    s: &mut Sample,
+    t_s: f64,
+    dt_s: f64,
+    car: &Car,
+    tf: &Transform,
+    vel: &Velocity,
+    command: &DriveCommand,
+    prev: Option<(&Sample, DVec3)>,
+) -> DVec3 {
     let rot = tf.rotation.as_dquat();
     let fwd = rot * DVec3::X;
     let up = rot * DVec3::Y;
@@ -171,26 +191,26 @@ pub fn sample_car(
         },
         None => ActuatorSample::default(),
     });
-    let s = Sample {
-        t_s,
-        x_m: pos[0],
-        y_m: pos[1],
-        heading_deg,
-        speed_kmh: v.length() * 3.6,
-        yaw_rate_degps: vel.angular.as_dvec3().dot(DVec3::Y).to_degrees(),
-        lateral_accel_mps2: lateral_accel,
-        sideslip_deg: sideslip,
-        roll_deg: left.y.atan2(up.y).to_degrees(),
-        up_z: up.y,
-        drive_torque_nm: car.drive_torque_nm,
-        command: *command,
-        wheels,
-        actuators,
-        shafts_radps: car.driveline.speeds_radps.clone(),
-        yaw_rate_ref_degps: car.yaw_control.state.yaw_rate_ref_radps.to_degrees(),
-        yaw_moment_demand_nm: car.yaw_control.state.moment_demand_nm,
-    };
-    (s, v)
+    s.t_s = t_s;
+    s.x_m = pos[0];
+    s.y_m = pos[1];
+    s.heading_deg = heading_deg;
+    s.speed_kmh = v.length() * 3.6;
+    s.yaw_rate_degps = vel.angular.as_dvec3().dot(DVec3::Y).to_degrees();
+    s.lateral_accel_mps2 = lateral_accel;
+    s.sideslip_deg = sideslip;
+    s.roll_deg = left.y.atan2(up.y).to_degrees();
+    s.up_z = up.y;
+    s.drive_torque_nm = car.drive_torque_nm;
+    s.command = *command;
+    s.wheels = wheels;
+    s.actuators = actuators;
+    s.shafts_radps.clear();
+    s.shafts_radps
+        .extend_from_slice(&car.driveline.speeds_radps);
+    s.yaw_rate_ref_degps = car.yaw_control.state.yaw_rate_ref_radps.to_degrees();
+    s.yaw_moment_demand_nm = car.yaw_control.state.moment_demand_nm;
+    v
 }
 
 /// Slip power of actuator `index` in the car's last driveline step (W; 0 if there is none).
@@ -288,6 +308,11 @@ impl EnergyTally {
     }
 }
 
+/// The most history samples [`Telemetry::for_run`] reserves room for (about 40 MB at ~600 bytes a
+/// sample; only the pages the run writes are ever touched): a longer run grows its history as
+/// before.
+const HISTORY_RESERVE_MAX: usize = 1 << 16;
+
 /// The telemetry of the run: the latest sample every tick, a history at the scene's sample rate.
 #[derive(Resource, Debug, Clone, Default)]
 pub struct Telemetry {
@@ -309,12 +334,21 @@ pub struct Telemetry {
     pub actuator_names: [String; 2],
     /// The maneuver kind's course, path and what it has seen (empty for the schedules).
     pub maneuver: ManeuverTrace,
+    /// The sample being taken this tick, swapped with `latest` when it is finite: the two
+    /// buffers trade places each tick, so sampling allocates nothing.
+    scratch: Sample,
 }
 
 impl Telemetry {
     /// Empty telemetry for a run of this scene with this car.
     pub fn for_run(settings: &SimSettings, car: &Car) -> Self {
+        // Room for the whole run's history up front (up to a cap), so it is never copied to a
+        // larger buffer as it grows: that copy was a tenth of a batch's memcpy.
+        let history_len = settings.total_ticks / settings.sample_every_ticks.max(1) + 2;
+        let history_len = usize::try_from(history_len)
+            .map_or(HISTORY_RESERVE_MAX, |n| n.min(HISTORY_RESERVE_MAX));
         Self {
+            history: Vec::with_capacity(history_len),
             shaft_names: car
                 .driveline
                 .shaft_names()
@@ -399,11 +433,15 @@ pub(super) fn sample_tick(
     clock.tick += 1;
     let t = settings.time_at(clock.tick);
     let dt = settings.dt_s();
-    let prev = telemetry
-        .latest
-        .as_ref()
-        .map(|s| (s, telemetry.latest_velocity));
-    let (sample, v) = sample_car(t, dt, car, tf, vel, command, prev);
+    let Telemetry {
+        latest,
+        latest_velocity,
+        scratch,
+        ..
+    } = telemetry;
+    let prev = latest.as_ref().map(|s| (s, *latest_velocity));
+    let v = sample_car_into(scratch, t, dt, car, tf, vel, command, prev);
+    let sample = &telemetry.scratch;
     let finite = sample.is_finite() && !car.non_finite_force;
     if finite {
         if clock.tick.is_multiple_of(settings.sample_every_ticks) || clock.tick == 1 {
@@ -418,21 +456,34 @@ pub(super) fn sample_tick(
             telemetry.heading_at_zero_deg = Some(sample.heading_deg);
         }
         telemetry.energy.add_tick(car, t, dt);
-        telemetry.maneuver.observe(&settings.scene, &sample);
+        telemetry.maneuver.observe(&settings.scene, sample);
     }
     let step = &car.driveline.last_step;
     let flags = DrivelineFlags {
         unsettled: step.unsettled,
         solve_failed: step.solve_failed,
     };
-    let stop = decide_stop(settings, status, telemetry, &sample, t, finite, flags).or_else(|| {
+    let stop = decide_stop(
+        settings,
+        status,
+        telemetry,
+        &telemetry.scratch,
+        t,
+        finite,
+        flags,
+    )
+    .or_else(|| {
         stop_at
             .0
             .is_some_and(|end| clock.tick >= end)
             .then(|| "reached the end of the recording".to_string())
     });
     if finite {
-        telemetry.latest = Some(sample);
+        // The new sample becomes the latest; the old latest's buffers take the next sample.
+        match &mut telemetry.latest {
+            Some(latest) => std::mem::swap(latest, &mut telemetry.scratch),
+            None => telemetry.latest = Some(telemetry.scratch.clone()),
+        }
         telemetry.latest_velocity = v;
     }
     match stop {
