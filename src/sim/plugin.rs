@@ -233,7 +233,24 @@ fn lean_rapier(app: &mut App) {
     .add_systems(
         FixedUpdate,
         systems::writeback_rigid_bodies.in_set(PhysicsSet::Writeback),
-    );
+    )
+    .add_systems(Startup, unoptimised_broad_phase);
+}
+
+/// Turns rapier's incremental BVH optimiser off in a headless app's broad phase (before the pad
+/// or any car is in it). The optimiser rebuilds subtrees so that large scenes keep a good tree for
+/// their queries; here the tree holds the pad and one leaf per car (17 at most in a batch), every
+/// car's pairs but the pad's are filtered by collision group, and the suspension rays do not walk
+/// the tree (`vehicle::ground_ray`), so its work bought nothing: 0.6-0.7 k instructions per
+/// car-tick in a 16-car batch (callgrind, 5 s and 30 s sweeps). The tree's shape only decides the
+/// order in which candidate pairs are found, and each car meets only the pad, so the results are
+/// the same bit for bit (`the_lean_headless_rapier_gives_the_default_setups_run_bit_for_bit`, the
+/// reference replays, the sweeps' `results.csv`). The window keeps rapier's default.
+fn unoptimised_broad_phase(mut contexts: Query<&mut RapierContextSimulation>) {
+    use bevy_rapier3d::rapier::geometry::{BroadPhaseBvh, BvhOptimizationStrategy};
+    for mut c in &mut contexts {
+        c.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
+    }
 }
 
 /// The pad only: the first car comes through the restart path once rapier has stepped with it.
