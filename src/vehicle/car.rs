@@ -21,6 +21,11 @@ pub struct Contact {
     pub spring_length_m: f64,
     /// Rate of shortening of the spring (m/s, positive in compression).
     pub compression_rate_mps: f64,
+    /// The wheel's heading and left axes in the ground plane (world), as the tire step worked
+    /// them out this tick from the body's attitude, the steer angle and `normal`; `None` until
+    /// it has. The body forces reuse them: the same three inputs give the same two vectors, and
+    /// working them out again was a sine, a cosine and two rotations per wheel and tick.
+    pub wheel_axes: Option<[DVec3; 2]>,
 }
 
 /// One wheel: suspension contact, steer angle, tire state and the forces of the last tick.

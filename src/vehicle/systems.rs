@@ -142,6 +142,7 @@ fn car_rays(
                 normal: n,
                 spring_length_m: state.length_m,
                 compression_rate_mps: state.compression_rate_mps,
+                wheel_axes: None,
             }
         });
     }
@@ -258,13 +259,17 @@ pub fn tires_and_driveline_step(
         let omega = car.wheel_speed_radps(k);
         let wheel = &mut car.wheels[k];
         wheel.steer_rad = steer[k];
-        let Some(c) = wheel.contact else { continue };
+        let Some(c) = &mut wheel.contact else {
+            continue;
+        };
+        let (h, l) = wheel_axes(rot, steer[k], c.normal);
+        c.wheel_axes = Some([h, l]);
+        let c = *c;
         // The road under the contact patch (ISO world x, y); no surface resource is dry.
         if let Some(surface) = &surface {
             let [x, y, _] = super::car::bevy_to_iso(c.point);
             wheel.surface_mu_scale = surface.friction_scale_at(x, y);
         }
-        let (h, l) = wheel_axes(rot, steer[k], c.normal);
         let v = point_velocity(vel, com, c.point);
         // Right-hand tires are the mirror image of the left-hand ones (MF-Tyre's TYRESIDE):
         // the .tir describes a left tire, so conicity and ply-steer cancel across the axle.
@@ -391,7 +396,11 @@ pub fn apply_body_forces(mut cars: Query<(&mut Car, &Transform, &Velocity, &mut 
         // load) puts the lateral force's line of action through the axle's roll centre.
         for wheel in &car.wheels {
             let Some(c) = wheel.contact else { continue };
-            let (h, l) = wheel_axes(rot, wheel.steer_rad, c.normal);
+            // This tick's tire step worked them out at this attitude (rapier has not moved the
+            // body since); a car the tire step skipped has none.
+            let [h, l] = c
+                .wheel_axes
+                .unwrap_or_else(|| wheel_axes(rot, wheel.steer_rad, c.normal).into());
             add(
                 c.normal * wheel.normal_load_n + h * wheel.forces.fx_n + l * wheel.forces.fy_n,
                 c.point,
