@@ -5,6 +5,7 @@ use bevy::prelude::*;
 
 use super::geometry::{Corner, corners};
 use super::params::VehicleParams;
+use super::steering::SteerGeometry;
 use super::yaw_control::{ControlSpec, YawController};
 use crate::driveline::ParamError;
 use crate::driveline::{Driveline, DrivelineSpec, ShaftId};
@@ -110,6 +111,8 @@ pub struct Car {
     /// The yaw-rate controller: its setup, the car's single-track model, its state. It runs
     /// while the command's `yaw_control` flag is on.
     pub yaw_control: YawController,
+    /// The wheels' steer angles and headings for the last steer command, kept while it stays.
+    pub steer_geometry: SteerGeometry,
 }
 
 impl Car {
@@ -158,6 +161,7 @@ impl Car {
             drive_torque_nm: 0.0,
             non_finite_force: false,
             yaw_control,
+            steer_geometry: SteerGeometry::default(),
         })
     }
 

@@ -29,7 +29,7 @@ pub use params::{AxleParams, SuspensionParams, VehicleParams};
 pub use spawn::{
     BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, CAR_GROUP, PAD_GROUP, TestPad, spawn_car, spawn_pad,
 };
-pub use steering::ackermann_angles_rad;
+pub use steering::{SteerGeometry, ackermann_angles_rad};
 pub use surface::{
     CarSurface, FAR_M, Grip, MAX_FRICTION_SCALE, MIN_FRICTION_SCALE, PadSurface, SurfaceRegion,
     SurfaceSpec,

@@ -1,6 +1,8 @@
 //! Ackermann steering geometry: both front wheels point at the same turn centre on the rear axle
 //! line (Milliken & Milliken, Race Car Vehicle Dynamics, 1995, sec. 19.2).
 
+use bevy::math::{DQuat, DVec3};
+
 /// Road-wheel angles (rad) of the (left, right) front wheels for a mean steer angle `delta_rad`
 /// (positive = left) on a car of `wheelbase_m` and `track_m`: `tan d_i = L / (R -/+ t/2)` with the
 /// turn radius `R = L / tan delta` at the rear-axle centre.
@@ -14,9 +16,80 @@ pub fn ackermann_angles_rad(delta_rad: f64, wheelbase_m: f64, track_m: f64) -> (
     (left, right)
 }
 
+/// The four road wheels' steer angles (fl, fr, rl, rr; rad) and their headings in the body frame
+/// (Bevy axes: `DQuat::from_rotation_y(angle) * DVec3::X`) for one mean steer angle, kept while
+/// the command's steer stays the same: a constant-steer run works out its tangent, two
+/// arctangents and four sine-cosine pairs once instead of every tick, with the same numbers.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SteerGeometry {
+    /// The bits of (mean steer in degrees, wheelbase, track) it was worked out for.
+    key: Option<[u64; 3]>,
+    angles_rad: [f64; 4],
+    headings: [DVec3; 4],
+}
+
+impl SteerGeometry {
+    /// The wheels' angles and body-frame headings at mean steer `steer_deg` (degrees, positive =
+    /// left) on a car of `wheelbase_m` and `track_m`: [`ackermann_angles_rad`] at the front,
+    /// straight at the rear. Worked out again only when an input differs in any bit.
+    pub fn at(&mut self, steer_deg: f64, wheelbase_m: f64, track_m: f64) -> ([f64; 4], [DVec3; 4]) {
+        let key = [
+            steer_deg.to_bits(),
+            wheelbase_m.to_bits(),
+            track_m.to_bits(),
+        ];
+        if self.key != Some(key) {
+            let (left, right) = ackermann_angles_rad(steer_deg.to_radians(), wheelbase_m, track_m);
+            self.angles_rad = [left, right, 0.0, 0.0];
+            self.headings = self
+                .angles_rad
+                .map(|a| DQuat::from_rotation_y(a) * DVec3::X);
+            self.key = Some(key);
+        }
+        (self.angles_rad, self.headings)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The kept geometry is the one worked out afresh, to the bit, through changes of steer
+    /// (and back), zeros of both signs and a change of car.
+    #[test]
+    fn the_kept_steer_geometry_equals_a_fresh_one_bit_for_bit() {
+        let mut kept = SteerGeometry::default();
+        let cases = [
+            (3.0, 2.6, 1.6),
+            (3.0, 2.6, 1.6),
+            (-7.5, 2.6, 1.6),
+            (0.0, 2.6, 1.6),
+            (-0.0, 2.6, 1.6),
+            (3.0, 2.6, 1.6),
+            (3.0, 2.9, 1.5),
+            (1e-12, 2.9, 1.5),
+        ];
+        for (deg, l, t) in cases {
+            let (angles, headings) = kept.at(deg, l, t);
+            let (fresh_angles, fresh_headings) = SteerGeometry::default().at(deg, l, t);
+            let (left, right) = ackermann_angles_rad(deg.to_radians(), l, t);
+            assert_eq!(
+                fresh_angles.map(f64::to_bits),
+                [left, right, 0.0, 0.0].map(f64::to_bits)
+            );
+            assert_eq!(
+                angles.map(f64::to_bits),
+                fresh_angles.map(f64::to_bits),
+                "{deg} {l} {t}"
+            );
+            for (h, f) in headings.iter().zip(&fresh_headings) {
+                assert_eq!(
+                    h.to_array().map(f64::to_bits),
+                    f.to_array().map(f64::to_bits)
+                );
+            }
+        }
+    }
 
     #[test]
     fn inner_wheel_steers_more_and_both_aim_at_one_centre() {

@@ -12,7 +12,6 @@ use super::command::{CarCommand, DriveCommand};
 use super::controller::drive_torque_nm;
 use super::geometry::GRAVITY_MPS2;
 use super::ground_ray::{cast_at_fixed, fixed_leaves};
-use super::steering::ackermann_angles_rad;
 use super::surface::{CarSurface, PadSurface, SurfaceSpec};
 use super::suspension::{CornerInput, compression_m, jacking_force_n, ray_length_m, solve_corner};
 use super::yaw_control::ControlInput;
@@ -166,7 +165,11 @@ fn body_roll_rad(rot: DQuat, normals: impl Iterator<Item = DVec3>) -> f64 {
 
 /// Wheel heading and left axes in the ground plane at a contact.
 fn wheel_axes(rot: DQuat, steer_rad: f64, normal: DVec3) -> (DVec3, DVec3) {
-    let heading = rot * (DQuat::from_rotation_y(steer_rad) * DVec3::X);
+    axes_on_ground(rot * (DQuat::from_rotation_y(steer_rad) * DVec3::X), normal)
+}
+
+/// [`wheel_axes`] from the wheel's heading in the world (`heading`) and the ground normal.
+fn axes_on_ground(heading: DVec3, normal: DVec3) -> (DVec3, DVec3) {
     let h = (heading - normal * normal.dot(heading)).normalize_or(DVec3::X);
     (h, normal.cross(h))
 }
@@ -244,9 +247,10 @@ pub fn tires_and_driveline_step(
         Some(f) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
         None => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
     };
-    let (steer_l, steer_r) =
-        ackermann_angles_rad(command.steer_deg.to_radians(), p.wheelbase_m, p.track_m);
-    let steer = [steer_l, steer_r, 0.0, 0.0];
+    let (wheelbase_m, track_m) = (p.wheelbase_m, p.track_m);
+    let (steer, headings) = car
+        .steer_geometry
+        .at(command.steer_deg, wheelbase_m, track_m);
 
     let n_shafts = car.driveline.network.shaft_count();
     loads.clear();
@@ -262,7 +266,7 @@ pub fn tires_and_driveline_step(
         let Some(c) = &mut wheel.contact else {
             continue;
         };
-        let (h, l) = wheel_axes(rot, steer[k], c.normal);
+        let (h, l) = axes_on_ground(rot * headings[k], c.normal);
         c.wheel_axes = Some([h, l]);
         let c = *c;
         // The road under the contact patch (ISO world x, y); no surface resource is dry.
