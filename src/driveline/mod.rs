@@ -13,6 +13,7 @@ mod network;
 mod params;
 mod schur;
 mod solve;
+mod sparse;
 mod spec;
 mod transfer;
 

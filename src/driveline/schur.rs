@@ -23,6 +23,7 @@
 //! full LU, and from there to the SVD, as before.
 
 use super::lu::for_each_bit;
+use super::sparse::SparseKkt;
 
 /// The reduced system and its factors, reused from solve to solve.
 #[derive(Debug, Clone, Default)]
@@ -119,6 +120,72 @@ pub(super) fn solve_reduced(
         let mut t = rhs[i];
         for_each_bit(constraint_rows(pattern, i, n), |r| t -= col[n + r] * y[r]);
         x[i] = t / h;
+    }
+    true
+}
+
+/// [`solve_reduced`] on the blocks of `kkt` (whose entries and pattern are those of the dense
+/// matrix, see [`super::sparse`]) instead of the dense matrix: the same operations on the same
+/// values in the same order, so the same `x` and the same answer bit for bit, without the dense
+/// matrix. `rhs` is the full system's right-hand side (`n + m`).
+pub(super) fn solve_reduced_sparse(
+    kkt: &SparseKkt,
+    rhs: &[f64],
+    buf: &mut SchurBuffers,
+    x: &mut Vec<f64>,
+) -> bool {
+    let (n, m) = (kkt.n, kkt.m);
+    let (h, g, rows_of) = (&kkt.h, &kkt.g, &kkt.rows_of);
+    buf.massless.clear();
+    buf.massless.extend((0..n).filter(|&i| h[i] == 0.0));
+    let q = m + buf.massless.len();
+    let (s, y) = (&mut buf.s, &mut buf.y);
+    s.clear();
+    s.resize(q * q, 0.0);
+    y.clear();
+    y.extend_from_slice(&rhs[n..]);
+    for i in 0..n {
+        let hi = h[i];
+        if hi == 0.0 {
+            continue;
+        }
+        let col = &g[i * m..(i + 1) * m];
+        let rows = rows_of[i];
+        let t_over_h = rhs[i] / hi;
+        for_each_bit(rows, |r| {
+            let g_r = col[r];
+            y[r] -= g_r * t_over_h;
+            let g_r_over_h = g_r / hi;
+            for_each_bit(rows, |c| s[r + c * q] -= g_r_over_h * col[c]);
+        });
+    }
+    for (z, &j) in buf.massless.iter().enumerate() {
+        let at = m + z;
+        y.push(rhs[j]);
+        let col = &g[j * m..(j + 1) * m];
+        for_each_bit(rows_of[j], |r| {
+            s[r + at * q] = col[r];
+            s[at + r * q] = col[r];
+        });
+    }
+    if !solve_small(s, q, y) || !y.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    x.clear();
+    x.resize(n + m, 0.0);
+    x[n..].copy_from_slice(&y[..m]);
+    for (z, &j) in buf.massless.iter().enumerate() {
+        x[j] = y[m + z];
+    }
+    for i in 0..n {
+        let hi = h[i];
+        if hi == 0.0 {
+            continue;
+        }
+        let col = &g[i * m..(i + 1) * m];
+        let mut t = rhs[i];
+        for_each_bit(rows_of[i], |r| t -= col[r] * y[r]);
+        x[i] = t / hi;
     }
     true
 }

@@ -27,7 +27,8 @@ use super::lu::{
     residual_amax, residual_amax_structured, row_bit,
 };
 use super::network::Network;
-use super::schur::{SchurBuffers, solve_reduced};
+use super::schur::{SchurBuffers, solve_reduced, solve_reduced_sparse};
+use super::sparse::SparseKkt;
 
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -121,6 +122,11 @@ struct KktBuffers {
     dense_only: bool,
     /// Solve with the full structured LU, never the reduced system: the tests' oracle for it.
     full_only: bool,
+    /// Try the reduced system on the dense matrix (as the solver did before [`SparseKkt`]), not
+    /// on the blocks: the tests' oracle for the sparse path.
+    dense_schur: bool,
+    /// H and G held apart, for the reduced system.
+    sparse: SparseKkt,
     /// The reduced (Schur complement) system.
     schur: SchurBuffers,
     /// The last solve's answer came from the reduced system (for the tests).
@@ -458,6 +464,10 @@ impl Network {
     /// Assembles and solves the KKT system
     /// `[M - h D, G^T; G, 0] [a; lambda] = [T; -projection * G w / h]`
     /// with the rows of the stuck friction elements appended to G, into `sol`.
+    ///
+    /// The reduced system is tried first on H and G held apart ([`super::sparse`]); the dense
+    /// matrix is assembled only when the full LU has to answer (or a test asks for a dense path).
+    /// Both hold the same entries, so the answer is the same bit for bit either way.
     #[allow(clippy::too_many_arguments)]
     fn solve_kkt(
         &self,
@@ -476,49 +486,23 @@ impl Network {
         // so the first tick on which more elements stick than before allocates nothing either.
         let max_dim = n + self.constraints.len() + self.friction.len();
         buf.clear_for(max_dim);
-        buf.k.resize(dim * dim, 0.0);
-        buf.rhs.resize(dim, 0.0);
+        self.assemble_rhs(&mut buf.rhs, w, loads, stuck, dt_s, projection);
         let structured = dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
-        if structured {
-            buf.pattern.resize(dim, 0);
-        }
-        // column-major, as nalgebra stores it: entry (row, col) at row + col * dim
-        let k = &mut buf.k;
-        let rhs = &mut buf.rhs;
-        // every entry written is recorded in the pattern (a no-op slice when not structured)
-        let pattern = &mut buf.pattern[..];
-        for i in 0..n {
-            k[i + i * dim] = self.shafts[i].inertia_kgm2 - dt_s * loads[i].slope_nm_per_radps;
-            rhs[i] = loads[i].torque_nm;
-            if structured {
-                pattern[i] |= row_bit(i);
-            }
-        }
-        let mut add_row = |r: usize, terms: &mut dyn Iterator<Item = (usize, f64)>| {
-            let mut gw = 0.0;
-            for (shaft, coeff) in terms {
-                k[(n + r) + shaft * dim] += coeff;
-                k[shaft + (n + r) * dim] += coeff;
-                if structured {
-                    pattern[shaft] |= row_bit(n + r);
-                    pattern[n + r] |= row_bit(shaft);
+        let solved = if structured && !buf.full_only && !buf.dense_schur {
+            buf.sparse.clear_for(n, m, max_dim - n);
+            self.assemble_sparse(&mut buf.sparse, loads, stuck, dt_s);
+            match solve_reduced_first(buf, dim) {
+                Some(solved) => solved,
+                None => {
+                    self.assemble_dense(buf, loads, stuck, dt_s);
+                    solve_full(buf, dim)
                 }
-                gw += coeff * w[shaft];
             }
-            rhs[n + r] = -projection * gw / dt_s;
+        } else {
+            self.assemble_dense(buf, loads, stuck, dt_s);
+            solve_symmetric_indefinite(buf, dim, n)
         };
-        for (r, c) in self.constraints.iter().enumerate() {
-            add_row(r, &mut c.terms.iter().map(|&(s, coeff)| (s.0, coeff)));
-        }
-        for (j, &e) in stuck.iter().enumerate() {
-            let f = &self.friction[e];
-            let a = std::iter::once((f.a.0, 1.0));
-            add_row(
-                self.constraints.len() + j,
-                &mut a.chain(f.b.map(|b| (b.0, -1.0))),
-            );
-        }
-        sol.failed = !solve_symmetric_indefinite(buf, dim, n);
+        sol.failed = !solved;
         if sol.failed {
             buf.x.clear();
             buf.x.resize(dim, 0.0);
@@ -528,6 +512,117 @@ impl Network {
         sol.multipliers.clear();
         sol.multipliers.reserve(max_dim - n);
         sol.multipliers.extend_from_slice(&buf.x[n..dim]);
+    }
+
+    /// The right-hand side `[T; -projection * G w / h]` into `rhs` (emptied, with its room
+    /// reserved), each row's `G w` summed from +0 over its terms in their order.
+    fn assemble_rhs(
+        &self,
+        rhs: &mut Vec<f64>,
+        w: &[f64],
+        loads: &[LinearLoad],
+        stuck: &[usize],
+        dt_s: f64,
+        projection: f64,
+    ) {
+        rhs.extend(loads.iter().map(|l| l.torque_nm));
+        for c in &self.constraints {
+            let mut gw = 0.0;
+            for &(shaft, coeff) in &c.terms {
+                gw += coeff * w[shaft.0];
+            }
+            rhs.push(-projection * gw / dt_s);
+        }
+        for &e in stuck {
+            let f = &self.friction[e];
+            let mut gw = 0.0;
+            gw += 1.0 * w[f.a.0];
+            if let Some(b) = f.b {
+                gw += -1.0 * w[b.0];
+            }
+            rhs.push(-projection * gw / dt_s);
+        }
+    }
+
+    /// H's diagonal and G's rows (ideal constraints, then the stuck elements' `w_a - w_b`) into
+    /// `kkt` (cleared for this system), each entry as [`Network::assemble_dense`] writes it.
+    fn assemble_sparse(
+        &self,
+        kkt: &mut SparseKkt,
+        loads: &[LinearLoad],
+        stuck: &[usize],
+        dt_s: f64,
+    ) {
+        kkt.h.extend(
+            self.shafts
+                .iter()
+                .zip(loads)
+                .map(|(s, l)| s.inertia_kgm2 - dt_s * l.slope_nm_per_radps),
+        );
+        for (r, c) in self.constraints.iter().enumerate() {
+            for &(shaft, coeff) in &c.terms {
+                kkt.add(r, shaft.0, coeff);
+            }
+        }
+        for (j, &e) in stuck.iter().enumerate() {
+            let f = &self.friction[e];
+            let r = self.constraints.len() + j;
+            kkt.add(r, f.a.0, 1.0);
+            if let Some(b) = f.b {
+                kkt.add(r, b.0, -1.0);
+            }
+        }
+    }
+
+    /// The dense matrix `[M - h D, G^T; G, 0]` into `buf.k` (column-major, as nalgebra stores
+    /// it), and, when the structured LU will run, the pattern of the entries written.
+    fn assemble_dense(
+        &self,
+        buf: &mut KktBuffers,
+        loads: &[LinearLoad],
+        stuck: &[usize],
+        dt_s: f64,
+    ) {
+        let n = self.shaft_count();
+        let dim = buf.rhs.len();
+        buf.k.clear();
+        buf.k.resize(dim * dim, 0.0);
+        buf.pattern.clear();
+        let structured = dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
+        if structured {
+            buf.pattern.resize(dim, 0);
+        }
+        // column-major, as nalgebra stores it: entry (row, col) at row + col * dim
+        let k = &mut buf.k;
+        // every entry written is recorded in the pattern (a no-op slice when not structured)
+        let pattern = &mut buf.pattern[..];
+        for i in 0..n {
+            k[i + i * dim] = self.shafts[i].inertia_kgm2 - dt_s * loads[i].slope_nm_per_radps;
+            if structured {
+                pattern[i] |= row_bit(i);
+            }
+        }
+        let mut add = |r: usize, shaft: usize, coeff: f64| {
+            k[(n + r) + shaft * dim] += coeff;
+            k[shaft + (n + r) * dim] += coeff;
+            if structured {
+                pattern[shaft] |= row_bit(n + r);
+                pattern[n + r] |= row_bit(shaft);
+            }
+        };
+        for (r, c) in self.constraints.iter().enumerate() {
+            for &(shaft, coeff) in &c.terms {
+                add(r, shaft.0, coeff);
+            }
+        }
+        for (j, &e) in stuck.iter().enumerate() {
+            let f = &self.friction[e];
+            let r = self.constraints.len() + j;
+            add(r, f.a.0, 1.0);
+            if let Some(b) = f.b {
+                add(r, b.0, -1.0);
+            }
+        }
     }
 }
 
@@ -577,7 +672,6 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize, n: usize) -> boo
     if !(k_finite && buf.rhs.iter().all(|v| v.is_finite())) {
         return false;
     }
-    let tolerance = KKT_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
     buf.reduced = false;
     if structured
         && !buf.full_only
@@ -596,6 +690,31 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize, n: usize) -> boo
         buf.reduced = true;
         return true;
     }
+    solve_full(buf, dim)
+}
+
+/// The first try of [`solve_symmetric_indefinite`] on the blocks of `buf.sparse` (which the
+/// caller filled for the system of `buf.rhs`), without the dense matrix: the same finiteness
+/// check, the same reduced solve and the same residual test, bit for bit. `Some(false)` when an
+/// entry is not finite, `Some(true)` when the reduced answer is taken (in `buf.x`), `None` when
+/// the full system must be solved: the caller assembles it and calls [`solve_full`].
+fn solve_reduced_first(buf: &mut KktBuffers, dim: usize) -> Option<bool> {
+    if !(buf.sparse.is_finite() && buf.rhs.iter().all(|v| v.is_finite())) {
+        return Some(false);
+    }
+    debug_assert_eq!(buf.rhs.len(), dim);
+    buf.reduced = solve_reduced_sparse(&buf.sparse, &buf.rhs, &mut buf.schur, &mut buf.x)
+        && buf.sparse.residual_amax(&buf.x, &buf.rhs)
+            <= REDUCED_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
+    buf.reduced.then_some(true)
+}
+
+/// The full system `buf.k x = buf.rhs` (finite, of size `dim`; with its pattern in
+/// `buf.pattern` when the structured LU runs) by the LU, then the SVD: see
+/// [`solve_symmetric_indefinite`].
+fn solve_full(buf: &mut KktBuffers, dim: usize) -> bool {
+    let structured = buf.pattern.len() == dim && dim <= STRUCTURED_MAX_DIM && !buf.dense_only;
+    let tolerance = KKT_RESIDUAL_TOLERANCE * (1.0 + amax(&buf.rhs));
     buf.lu.clear();
     buf.lu.extend_from_slice(&buf.k);
     if structured {
@@ -652,6 +771,12 @@ impl Network {
         self.scratch.kkt.dense_only = true;
     }
 
+    /// Makes every later step try the reduced system on the dense matrix, as the solver did
+    /// before it held H and G apart: the oracle the sparse path is compared with.
+    pub(super) fn use_dense_schur(&mut self) {
+        self.scratch.kkt.dense_schur = true;
+    }
+
     /// Makes every later step solve by the full structured LU, never by the reduced system.
     pub(super) fn use_full_lu_only(&mut self) {
         self.scratch.kkt.full_only = true;
@@ -669,9 +794,10 @@ impl Network {
         how: KktPath,
     ) -> (Vec<f64>, bool, bool) {
         let mut s = std::mem::take(&mut self.scratch);
-        let saved = (s.kkt.dense_only, s.kkt.full_only);
+        let saved = (s.kkt.dense_only, s.kkt.full_only, s.kkt.dense_schur);
         s.kkt.dense_only = how == KktPath::DenseLu;
         s.kkt.full_only = how == KktPath::FullLu;
+        s.kkt.dense_schur = how == KktPath::DenseSchur;
         self.solve_kkt(&mut s.kkt, &mut s.sol, w, loads, stuck, dt_s, 1.0);
         let x = s
             .sol
@@ -681,7 +807,7 @@ impl Network {
             .copied()
             .collect();
         let (failed, reduced) = (s.sol.failed, s.kkt.reduced);
-        (s.kkt.dense_only, s.kkt.full_only) = saved;
+        (s.kkt.dense_only, s.kkt.full_only, s.kkt.dense_schur) = saved;
         self.scratch = s;
         (x, failed, reduced)
     }
@@ -691,8 +817,10 @@ impl Network {
 #[cfg(test)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum KktPath {
-    /// As a step does: the reduced system first.
+    /// As a step does: the reduced system first, on H and G held apart.
     Default,
+    /// The reduced system first, on the dense matrix (the solver before the sparse path).
+    DenseSchur,
     /// The full structured LU.
     FullLu,
     /// The dense LU port (the solver as it was).

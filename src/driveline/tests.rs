@@ -959,3 +959,108 @@ fn the_reduced_solve_follows_every_change_of_the_stuck_set() {
         }
     }
 }
+
+/// The bits of every number of a step's report and of the speeds after it.
+fn step_bits(d: &Driveline) -> Vec<u64> {
+    let r = &d.last_step;
+    let scalars = [
+        r.external_power_w,
+        r.kinetic_energy_rate_w,
+        r.friction_dissipation_w,
+    ];
+    let flags = [
+        r.friction_passes as u64,
+        u64::from(r.unsettled),
+        u64::from(r.solve_failed),
+    ];
+    d.speeds_radps
+        .iter()
+        .chain(&r.accel)
+        .chain(&r.constraint_forces)
+        .chain(&r.applied_torque_nm)
+        .chain(&r.friction_power_w)
+        .chain(&r.shaft_power_w)
+        .chain(&scalars)
+        .map(|v| v.to_bits())
+        .chain(flags)
+        .collect()
+}
+
+/// The reduced solve on H and G held apart (what a step does) gives the reduced solve on the
+/// dense matrix (the solver as it was) exactly, to the last bit: the same solution, the same
+/// failure flag and the same decision to take the reduced answer or fall back to the full LU,
+/// for every driveline as the car builds it, every stuck set, loads from standstill to speed, two
+/// drive torques and two steps. Both outcomes of the residual test are checked to occur, so the
+/// fallback decision is compared, not only the reduced answer.
+#[test]
+fn the_sparse_reduced_solve_equals_the_dense_one_bit_for_bit_for_every_driveline_and_stuck_set() {
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    let (mut reduced_count, mut fallback_count) = (0, 0);
+    for offset_nm in [0.0, 5.0] {
+        each_kkt_case(offset_nm, |d, w_in, w, loads, stuck| {
+            for dt_s in [5e-3, 1e-3] {
+                let (x, failed, reduced) =
+                    d.network
+                        .kkt_solution(w, loads, stuck, dt_s, KktPath::Default);
+                let (dense, dense_failed, dense_reduced) =
+                    d.network
+                        .kkt_solution(w, loads, stuck, dt_s, KktPath::DenseSchur);
+                assert_eq!(
+                    (failed, reduced),
+                    (dense_failed, dense_reduced),
+                    "{} at {w_in} rad/s, stuck {stuck:?}, step {dt_s}: (failed, reduced)",
+                    d.kind()
+                );
+                assert_eq!(
+                    bits(&x),
+                    bits(&dense),
+                    "{} at {w_in} rad/s, stuck {stuck:?}, step {dt_s}: {x:?} vs {dense:?}",
+                    d.kind()
+                );
+                if reduced {
+                    reduced_count += 1;
+                } else {
+                    fallback_count += 1;
+                }
+            }
+        });
+    }
+    assert!(
+        reduced_count >= 40 && fallback_count >= 4,
+        "{reduced_count} reduced, {fallback_count} fell back"
+    );
+}
+
+/// A step by the sparse reduced solve equals a step by the dense one (the solver as it was) bit
+/// for bit, speeds and every number of the report, through every driveline's brakes and
+/// clutches opening, slipping, locking and breaking away (the stuck set, and with it the shape
+/// of G, changes within steps and from step to step while the buffers are reused).
+#[test]
+fn a_step_by_the_sparse_reduced_solve_equals_the_dense_one_through_stuck_set_changes() {
+    for mut d in every_driveline_as_in_the_car() {
+        let mut oracle = d.clone();
+        oracle.network.use_dense_schur();
+        d.set_rolling_speed(5.0);
+        oracle.set_rolling_speed(5.0);
+        let mut changes = 0;
+        let mut last_stuck = Vec::new();
+        for k in 0..3000 {
+            let t = k as f64 * 5e-3;
+            let (f0, f1) = pulsed_actuator_forces_n(t);
+            for c in [&mut d, &mut oracle] {
+                c.set_actuator_force(0, f0);
+                c.set_actuator_force(1, f1);
+            }
+            let loads = pulsed_loads(&d, t);
+            d.step(&loads, 5e-3);
+            oracle.step(&loads, 5e-3);
+            assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
+            let stuck: Vec<SlipState> = d.network.friction.iter().map(|f| f.state).collect();
+            changes += usize::from(stuck != last_stuck);
+            last_stuck = stuck;
+        }
+        if d.kind().has_actuators() {
+            assert!(changes >= 20, "{}: {changes} changes", d.kind());
+        }
+    }
+}
