@@ -135,15 +135,23 @@ pub(super) fn solve_reduced_sparse(
     x: &mut Vec<f64>,
 ) -> bool {
     let (n, m) = (kkt.n, kkt.m);
-    let (h, g, rows_of) = (&kkt.h, &kkt.g, &kkt.rows_of);
+    // Sliced to their lengths once, so the loops below index slices, not vectors.
+    let (h, g, rows_of) = (&kkt.h[..n], &kkt.g[..n * m], &kkt.rows_of[..n]);
+    let (rhs_a, rhs_c) = rhs.split_at(n);
     buf.massless.clear();
-    buf.massless.extend((0..n).filter(|&i| h[i] == 0.0));
+    buf.massless.extend(
+        h.iter()
+            .enumerate()
+            .filter(|(_, hi)| **hi == 0.0)
+            .map(|(i, _)| i),
+    );
     let q = m + buf.massless.len();
-    let (s, y) = (&mut buf.s, &mut buf.y);
-    s.clear();
-    s.resize(q * q, 0.0);
-    y.clear();
-    y.extend_from_slice(&rhs[n..]);
+    buf.s.clear();
+    buf.s.resize(q * q, 0.0);
+    buf.y.clear();
+    buf.y.extend_from_slice(rhs_c);
+    buf.y.resize(q, 0.0);
+    let (s, y) = (&mut buf.s[..], &mut buf.y[..]);
     for i in 0..n {
         let hi = h[i];
         if hi == 0.0 {
@@ -151,7 +159,7 @@ pub(super) fn solve_reduced_sparse(
         }
         let col = &g[i * m..(i + 1) * m];
         let rows = rows_of[i];
-        let t_over_h = rhs[i] / hi;
+        let t_over_h = rhs_a[i] / hi;
         for_each_bit(rows, |r| {
             let g_r = col[r];
             y[r] -= g_r * t_over_h;
@@ -161,31 +169,95 @@ pub(super) fn solve_reduced_sparse(
     }
     for (z, &j) in buf.massless.iter().enumerate() {
         let at = m + z;
-        y.push(rhs[j]);
+        y[at] = rhs_a[j];
         let col = &g[j * m..(j + 1) * m];
         for_each_bit(rows_of[j], |r| {
             s[r + at * q] = col[r];
             s[at + r * q] = col[r];
         });
     }
-    if !solve_small(s, q, y) || !y.iter().all(|v| v.is_finite()) {
+    if !solve_small_by_columns(s, q, y) || !y.iter().all(|v| v.is_finite()) {
         return false;
     }
     x.clear();
     x.resize(n + m, 0.0);
-    x[n..].copy_from_slice(&y[..m]);
+    let (xa, xl) = x.split_at_mut(n);
+    xl.copy_from_slice(&y[..m]);
     for (z, &j) in buf.massless.iter().enumerate() {
-        x[j] = y[m + z];
+        xa[j] = y[m + z];
     }
+    let y = &y[..m];
     for i in 0..n {
         let hi = h[i];
         if hi == 0.0 {
             continue;
         }
         let col = &g[i * m..(i + 1) * m];
-        let mut t = rhs[i];
+        let mut t = rhs_a[i];
         for_each_bit(rows_of[i], |r| t -= col[r] * y[r]);
-        x[i] = t / hi;
+        xa[i] = t / hi;
+    }
+    true
+}
+
+/// [`solve_small`] with its elimination done column by column, the same operations on the
+/// same values and so the same answer bit for bit: at step `i` every entry `(r, c)` below and
+/// right of the pivot gets its one update `s_rc - l_r s_ic` (skipped where `l_r == 0`) from
+/// values that step does not change, so the order of the entries is free; the multipliers `l_r`
+/// are kept in column `i`, which no later step reads. By columns, the inner loop runs down a
+/// contiguous column.
+fn solve_small_by_columns(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
+    let (s, y) = (&mut s[..q * q], &mut y[..q]);
+    for i in 0..q {
+        let col = &s[i * q..(i + 1) * q];
+        let mut piv = i;
+        let mut best = col[i].abs();
+        for (r, v) in col.iter().enumerate().skip(i + 1) {
+            let v = v.abs();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best == 0.0 {
+            return false;
+        }
+        if piv != i {
+            for c in i..q {
+                s.swap(i + c * q, piv + c * q);
+            }
+            y.swap(i, piv);
+        }
+        let (left, right) = s.split_at_mut((i + 1) * q);
+        let col_i = &mut left[i * q..];
+        let d = col_i[i];
+        let below = i + 1..q;
+        for l in &mut col_i[below.clone()] {
+            *l /= d;
+        }
+        let l = &col_i[below.clone()];
+        let (y_top, y_below) = y.split_at_mut(i + 1);
+        let y_i = y_top[i];
+        for (yr, &lr) in y_below.iter_mut().zip(l) {
+            if lr != 0.0 {
+                *yr -= lr * y_i;
+            }
+        }
+        for col_c in right.chunks_exact_mut(q) {
+            let s_ic = col_c[i];
+            for (src, &lr) in col_c[below.clone()].iter_mut().zip(l) {
+                if lr != 0.0 {
+                    *src -= lr * s_ic;
+                }
+            }
+        }
+    }
+    for i in (0..q).rev() {
+        let mut t = y[i];
+        for c in i + 1..q {
+            t -= s[i + c * q] * y[c];
+        }
+        y[i] = t / s[i + i * q];
     }
     true
 }

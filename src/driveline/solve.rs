@@ -699,7 +699,7 @@ fn solve_symmetric_indefinite(buf: &mut KktBuffers, dim: usize, n: usize) -> boo
 /// entry is not finite, `Some(true)` when the reduced answer is taken (in `buf.x`), `None` when
 /// the full system must be solved: the caller assembles it and calls [`solve_full`].
 fn solve_reduced_first(buf: &mut KktBuffers, dim: usize) -> Option<bool> {
-    if !(buf.sparse.is_finite() && buf.rhs.iter().all(|v| v.is_finite())) {
+    if !(buf.sparse.is_finite() & buf.rhs.iter().fold(true, |a, v| a & v.is_finite())) {
         return Some(false);
     }
     debug_assert_eq!(buf.rhs.len(), dim);

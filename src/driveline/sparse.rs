@@ -59,7 +59,9 @@ impl SparseKkt {
     /// Whether every entry of H and G is finite (the dense check on the pattern: the entries of
     /// G outside it are +0).
     pub(super) fn is_finite(&self) -> bool {
-        self.h.iter().chain(&self.g).all(|v| v.is_finite())
+        // a fold, not `all`: no early exit, so the loop is a few vector instructions
+        let finite = |v: &[f64]| v.iter().fold(true, |a, x| a & x.is_finite());
+        finite(&self.h) & finite(&self.g)
     }
 
     /// `|K x - rhs|_inf` of the full system, bit for bit as
@@ -70,23 +72,26 @@ impl SparseKkt {
     pub(super) fn residual_amax(&mut self, x: &[f64], rhs: &[f64]) -> f64 {
         let (n, m) = (self.n, self.m);
         let (xa, xl) = x.split_at(n);
+        let (rhs_a, rhs_c) = rhs.split_at(n);
+        let (h, g, rows_of) = (&self.h[..n], &self.g[..n * m], &self.rows_of[..n]);
+        let xl = &xl[..m];
         self.g_x.clear();
         self.g_x.resize(m, 0.0);
-        let g_x = &mut self.g_x;
+        let g_x = &mut self.g_x[..];
         let mut worst = 0.0_f64;
         for i in 0..n {
-            let col = &self.g[i * m..(i + 1) * m];
+            let col = &g[i * m..(i + 1) * m];
             let xi = xa[i];
             let mut kx = 0.0;
-            kx += self.h[i] * xi;
-            for_each_bit(self.rows_of[i], |r| {
+            kx += h[i] * xi;
+            for_each_bit(rows_of[i], |r| {
                 kx += col[r] * xl[r];
                 g_x[r] += col[r] * xi;
             });
-            worst = worst.max((kx - rhs[i]).abs());
+            worst = worst.max((kx - rhs_a[i]).abs());
         }
-        for (r, &y) in g_x.iter().enumerate() {
-            worst = worst.max((y - rhs[n + r]).abs());
+        for (&y, &r) in g_x.iter().zip(rhs_c) {
+            worst = worst.max((y - r).abs());
         }
         worst
     }
