@@ -535,10 +535,12 @@ impl Network {
         }
         for &e in stuck {
             let f = &self.friction[e];
+            // the dense assembly's terms (a, 1.0) and (b, -1.0): 1.0 * w and -1.0 * w are
+            // exactly w and -w
             let mut gw = 0.0;
-            gw += 1.0 * w[f.a.0];
+            gw += w[f.a.0];
             if let Some(b) = f.b {
-                gw += -1.0 * w[b.0];
+                gw += -w[b.0];
             }
             rhs.push(-projection * gw / dt_s);
         }
