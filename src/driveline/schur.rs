@@ -23,6 +23,7 @@
 //! full LU, and from there to the SVD, as before.
 
 use super::lu::for_each_bit;
+use super::sparse::SparseKkt;
 
 /// The reduced system and its factors, reused from solve to solve.
 #[derive(Debug, Clone, Default)]
@@ -119,6 +120,144 @@ pub(super) fn solve_reduced(
         let mut t = rhs[i];
         for_each_bit(constraint_rows(pattern, i, n), |r| t -= col[n + r] * y[r]);
         x[i] = t / h;
+    }
+    true
+}
+
+/// [`solve_reduced`] on the blocks of `kkt` (whose entries and pattern are those of the dense
+/// matrix, see [`super::sparse`]) instead of the dense matrix: the same operations on the same
+/// values in the same order, so the same `x` and the same answer bit for bit, without the dense
+/// matrix. `rhs` is the full system's right-hand side (`n + m`).
+pub(super) fn solve_reduced_sparse(
+    kkt: &SparseKkt,
+    rhs: &[f64],
+    buf: &mut SchurBuffers,
+    x: &mut Vec<f64>,
+) -> bool {
+    let (n, m) = (kkt.n, kkt.m);
+    // Sliced to their lengths once, so the loops below index slices, not vectors.
+    let (h, g, rows_of) = (&kkt.h[..n], &kkt.g[..n * m], &kkt.rows_of[..n]);
+    let (rhs_a, rhs_c) = rhs.split_at(n);
+    buf.massless.clear();
+    buf.massless.extend(
+        h.iter()
+            .enumerate()
+            .filter(|(_, hi)| **hi == 0.0)
+            .map(|(i, _)| i),
+    );
+    let q = m + buf.massless.len();
+    buf.s.clear();
+    buf.s.resize(q * q, 0.0);
+    buf.y.clear();
+    buf.y.extend_from_slice(rhs_c);
+    buf.y.resize(q, 0.0);
+    let (s, y) = (&mut buf.s[..], &mut buf.y[..]);
+    for i in 0..n {
+        let hi = h[i];
+        if hi == 0.0 {
+            continue;
+        }
+        let col = &g[i * m..(i + 1) * m];
+        let rows = rows_of[i];
+        let t_over_h = rhs_a[i] / hi;
+        for_each_bit(rows, |r| {
+            let g_r = col[r];
+            y[r] -= g_r * t_over_h;
+            let g_r_over_h = g_r / hi;
+            for_each_bit(rows, |c| s[r + c * q] -= g_r_over_h * col[c]);
+        });
+    }
+    for (z, &j) in buf.massless.iter().enumerate() {
+        let at = m + z;
+        y[at] = rhs_a[j];
+        let col = &g[j * m..(j + 1) * m];
+        for_each_bit(rows_of[j], |r| {
+            s[r + at * q] = col[r];
+            s[at + r * q] = col[r];
+        });
+    }
+    if !solve_small_by_columns(s, q, y) || !y.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    x.clear();
+    x.resize(n + m, 0.0);
+    let (xa, xl) = x.split_at_mut(n);
+    xl.copy_from_slice(&y[..m]);
+    for (z, &j) in buf.massless.iter().enumerate() {
+        xa[j] = y[m + z];
+    }
+    let y = &y[..m];
+    for i in 0..n {
+        let hi = h[i];
+        if hi == 0.0 {
+            continue;
+        }
+        let col = &g[i * m..(i + 1) * m];
+        let mut t = rhs_a[i];
+        for_each_bit(rows_of[i], |r| t -= col[r] * y[r]);
+        xa[i] = t / hi;
+    }
+    true
+}
+
+/// [`solve_small`] with its elimination done column by column, the same operations on the
+/// same values and so the same answer bit for bit: at step `i` every entry `(r, c)` below and
+/// right of the pivot gets its one update `s_rc - l_r s_ic` (skipped where `l_r == 0`) from
+/// values that step does not change, so the order of the entries is free; the multipliers `l_r`
+/// are kept in column `i`, which no later step reads. By columns, the inner loop runs down a
+/// contiguous column.
+fn solve_small_by_columns(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
+    let (s, y) = (&mut s[..q * q], &mut y[..q]);
+    for i in 0..q {
+        let col = &s[i * q..(i + 1) * q];
+        let mut piv = i;
+        let mut best = col[i].abs();
+        for (r, v) in col.iter().enumerate().skip(i + 1) {
+            let v = v.abs();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best == 0.0 {
+            return false;
+        }
+        if piv != i {
+            for c in i..q {
+                s.swap(i + c * q, piv + c * q);
+            }
+            y.swap(i, piv);
+        }
+        let (left, right) = s.split_at_mut((i + 1) * q);
+        let col_i = &mut left[i * q..];
+        let d = col_i[i];
+        let below = i + 1..q;
+        for l in &mut col_i[below.clone()] {
+            *l /= d;
+        }
+        let l = &col_i[below.clone()];
+        let (y_top, y_below) = y.split_at_mut(i + 1);
+        let y_i = y_top[i];
+        for (yr, &lr) in y_below.iter_mut().zip(l) {
+            if lr != 0.0 {
+                *yr -= lr * y_i;
+            }
+        }
+        for col_c in right.chunks_exact_mut(q) {
+            let s_ic = col_c[i];
+            for (src, &lr) in col_c[below.clone()].iter_mut().zip(l) {
+                if lr != 0.0 {
+                    *src -= lr * s_ic;
+                }
+            }
+        }
+    }
+    for i in (0..q).rev() {
+        let mut t = y[i];
+        for c in i + 1..q {
+            t -= s[i + c * q] * y[c];
+        }
+        y[i] = t / s[i + i * q];
     }
     true
 }
