@@ -200,6 +200,32 @@ pub(super) fn solve_reduced_sparse(
     true
 }
 
+/// Step `i`'s partial pivoting of the column-major `q x q` system `s y' = y`: the row from `i` on
+/// with the largest magnitude in column `i` (the first of equals) is swapped into row `i`, in
+/// `s` from column `i` on and in `y`. `false` when that column is zero there (singular).
+fn pivot(s: &mut [f64], q: usize, y: &mut [f64], i: usize) -> bool {
+    let col = &s[i * q..(i + 1) * q];
+    let mut piv = i;
+    let mut best = col[i].abs();
+    for (r, v) in col.iter().enumerate().skip(i + 1) {
+        let v = v.abs();
+        if v > best {
+            best = v;
+            piv = r;
+        }
+    }
+    if best == 0.0 {
+        return false;
+    }
+    if piv != i {
+        for c in i..q {
+            s.swap(i + c * q, piv + c * q);
+        }
+        y.swap(i, piv);
+    }
+    true
+}
+
 /// [`solve_small`] with its elimination done column by column, the same operations on the
 /// same values and so the same answer bit for bit: at step `i` every entry `(r, c)` below and
 /// right of the pivot gets its one update `s_rc - l_r s_ic` (skipped where `l_r == 0`) from
@@ -209,24 +235,8 @@ pub(super) fn solve_reduced_sparse(
 fn solve_small_by_columns(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
     let (s, y) = (&mut s[..q * q], &mut y[..q]);
     for i in 0..q {
-        let col = &s[i * q..(i + 1) * q];
-        let mut piv = i;
-        let mut best = col[i].abs();
-        for (r, v) in col.iter().enumerate().skip(i + 1) {
-            let v = v.abs();
-            if v > best {
-                best = v;
-                piv = r;
-            }
-        }
-        if best == 0.0 {
+        if !pivot(s, q, y, i) {
             return false;
-        }
-        if piv != i {
-            for c in i..q {
-                s.swap(i + c * q, piv + c * q);
-            }
-            y.swap(i, piv);
         }
         let (left, right) = s.split_at_mut((i + 1) * q);
         let col_i = &mut left[i * q..];
@@ -268,23 +278,8 @@ fn solve_small_by_columns(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
 /// when a column has no nonzero pivot (singular).
 fn solve_small(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
     for i in 0..q {
-        let mut piv = i;
-        let mut best = s[i + i * q].abs();
-        for r in i + 1..q {
-            let v = s[r + i * q].abs();
-            if v > best {
-                best = v;
-                piv = r;
-            }
-        }
-        if best == 0.0 {
+        if !pivot(s, q, y, i) {
             return false;
-        }
-        if piv != i {
-            for c in i..q {
-                s.swap(i + c * q, piv + c * q);
-            }
-            y.swap(i, piv);
         }
         let d = s[i + i * q];
         for r in i + 1..q {

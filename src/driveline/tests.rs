@@ -740,6 +740,19 @@ fn pulsed_actuator_forces_n(t: f64) -> (f64, f64) {
     (f0, f1)
 }
 
+/// Tick `k` (of 5 ms) of the pulsed scenario: every driveline in `ds` gets the tick's
+/// [`pulsed_actuator_forces_n`], and the tick's time and [`pulsed_loads`] (of the first) come
+/// back.
+fn pulse(ds: &mut [&mut Driveline], k: usize) -> (f64, Vec<LinearLoad>) {
+    let t = k as f64 * 5e-3;
+    let (f0, f1) = pulsed_actuator_forces_n(t);
+    for d in ds.iter_mut() {
+        d.set_actuator_force(0, f0);
+        d.set_actuator_force(1, f1);
+    }
+    (t, pulsed_loads(ds[0], t))
+}
+
 /// The loads beside [`pulsed_actuator_forces_n`]: a drive torque swinging with time and tire-like
 /// wheel loads (drag growing with speed, a steep slope, a side-to-side difference).
 fn pulsed_loads(d: &Driveline, t: f64) -> Vec<LinearLoad> {
@@ -809,13 +822,7 @@ fn reused_solver_buffers_follow_every_change_of_the_stuck_set() {
         let (mut grew, mut shrank) = (0, 0);
         let mut last_stuck = 0;
         for k in 0..3000 {
-            let t = k as f64 * 5e-3;
-            let (f0, f1) = pulsed_actuator_forces_n(t);
-            for c in [&mut d, &mut oracle] {
-                c.set_actuator_force(0, f0);
-                c.set_actuator_force(1, f1);
-            }
-            let loads = pulsed_loads(&d, t);
+            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
             let r = d.step(&loads, 5e-3).clone();
             let o = oracle.step(&loads, 5e-3).clone();
             assert_eq!(
@@ -922,11 +929,7 @@ fn the_reduced_solve_follows_every_change_of_the_stuck_set() {
         let (mut changes, mut reduced_at_a_change) = (0, 0);
         let mut last: Vec<usize> = Vec::new();
         for k in 0..3000 {
-            let t = k as f64 * 5e-3;
-            let (f0, f1) = pulsed_actuator_forces_n(t);
-            d.set_actuator_force(0, f0);
-            d.set_actuator_force(1, f1);
-            let loads = pulsed_loads(&d, t);
+            let (t, loads) = pulse(&mut [&mut d], k);
             let stuck: Vec<usize> = (0..d.network.friction.len())
                 .filter(|&e| d.network.friction[e].state == SlipState::Stuck)
                 .collect();
@@ -1045,13 +1048,7 @@ fn a_step_by_the_sparse_reduced_solve_equals_the_dense_one_through_stuck_set_cha
         let mut changes = 0;
         let mut last_stuck = Vec::new();
         for k in 0..3000 {
-            let t = k as f64 * 5e-3;
-            let (f0, f1) = pulsed_actuator_forces_n(t);
-            for c in [&mut d, &mut oracle] {
-                c.set_actuator_force(0, f0);
-                c.set_actuator_force(1, f1);
-            }
-            let loads = pulsed_loads(&d, t);
+            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
             d.step(&loads, 5e-3);
             oracle.step(&loads, 5e-3);
             assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
