@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use super::coefficients::MfCoefficients;
 #[cfg(test)]
 use super::magic_formula::combined_forces_scaled;
-use super::magic_formula::{AtSlipAngle, combined_forces};
+use super::magic_formula::{AtSlipAngle, LoadPoint, RoadFriction, combined_forces};
 use super::slip::{self, SlipKinematics, SpinFree, TireState};
 use super::tir::TirError;
 
@@ -152,23 +152,7 @@ impl TireModel {
         .iter()
         .chain([state.deflection_x_m, state.deflection_y_m].iter())
         .all(|x| x.is_finite());
-        // One expression, so the few hundred bytes are written where the caller keeps them
-        // rather than built here and copied there.
-        PreparedContact {
-            old: *state,
-            kind: self.prepared_kind(finite, state, input, dt_s),
-        }
-    }
-
-    /// The [`Prepared`] variant of [`Self::prepare`]; `finite`: every input is finite.
-    fn prepared_kind(
-        &self,
-        finite: bool,
-        state: &TireState,
-        input: &ContactInput,
-        dt_s: f64,
-    ) -> Prepared {
-        if !finite {
+        let kind = if !finite {
             Prepared::Keep
         } else if input.fz_n <= 0.0 {
             Prepared::Reset
@@ -176,37 +160,47 @@ impl TireModel {
             // no friction at all is not a road; the force it would give is none
             Prepared::Keep
         } else {
-            // The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for
-            // a change of surface). On the property file's own surface (exactly 1) the set is
-            // used as it is, so dry runs are the same bit for bit and pay no copy.
-            let scaled;
-            let c = if input.friction_scale == 1.0 {
-                &self.coefficients
-            } else {
-                let mut k = self.coefficients.clone();
-                k.lmux *= input.friction_scale;
-                k.lmuy *= input.friction_scale;
-                scaled = k;
-                &scaled
+            Prepared::Ready
+        };
+        if kind != Prepared::Ready {
+            return PreparedContact {
+                old: *state,
+                kind,
+                slip: SpinFree::default(),
+                mf: AtSlipAngle::default(),
             };
-            let kinematics = SlipKinematics {
-                vx_mps: input.vx_mps,
-                vy_mps: input.vy_mps,
-                omega_radps: f64::NAN, // not read by `SpinFree`
-                effective_radius_m: input.effective_radius_m,
-                camber_rad: input.camber_rad,
-            };
-            let slip = SpinFree::new(c, state, input.fz_n, &kinematics, dt_s);
-            Prepared::Ready(Ready {
-                mf: AtSlipAngle::new(
-                    c,
-                    input.fz_n,
-                    slip.alpha_rad(),
-                    input.camber_rad,
-                    slip.shift_scale(),
-                ),
-                slip,
-            })
+        }
+        let c = &self.coefficients;
+        // The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for a
+        // change of surface); the two products are carried to where they are read instead of a
+        // scaled copy of the whole set. The load point is shared by the relaxation lengths and
+        // the Magic Formula (the load is finite and positive here, the camber finite).
+        let road = RoadFriction::of(c, input.friction_scale);
+        let load = LoadPoint::new(c, input.fz_n);
+        let kinematics = SlipKinematics {
+            vx_mps: input.vx_mps,
+            vy_mps: input.vy_mps,
+            omega_radps: f64::NAN, // not read by `SpinFree`
+            effective_radius_m: input.effective_radius_m,
+            camber_rad: input.camber_rad,
+        };
+        let slip = SpinFree::at_load(c, state, &load, road, &kinematics, dt_s);
+        // One flat struct built in one expression from inlined constructors, so its few hundred
+        // bytes are written where the caller keeps them: an enum holding them was built on the
+        // stack and copied twice (two memcpy calls of 312 bytes per wheel and tick).
+        PreparedContact {
+            old: *state,
+            kind,
+            mf: AtSlipAngle::at(
+                c,
+                &load,
+                true,
+                road,
+                slip.alpha_rad(),
+                input.camber_rad,
+                slip.shift_scale(),
+            ),
+            slip,
         }
     }
 
@@ -242,25 +236,21 @@ impl TireModel {
 pub struct PreparedContact {
     old: TireState,
     kind: Prepared,
+    /// The slip step's spin-free part; read only when `kind` is `Ready` (else a default).
+    slip: SpinFree,
+    /// The Magic Formula's kappa-free part; read only when `kind` is `Ready` (else a default).
+    mf: AtSlipAngle,
 }
 
-// Boxing the large variant would allocate per wheel and tick; it lives on the stack for a tick.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone, PartialEq)]
+/// What a prepared wheel does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Prepared {
     /// An input is unusable: zero forces, the state kept.
     Keep,
     /// No load: zero forces, the deflection lost.
     Reset,
     /// A wheel on the road.
-    Ready(Ready),
-}
-
-/// The slip and Magic Formula parts of a prepared wheel.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Ready {
-    slip: SpinFree,
-    mf: AtSlipAngle,
+    Ready,
 }
 
 impl PreparedContact {
@@ -272,10 +262,10 @@ impl PreparedContact {
     /// `self.predict(omega_radps)`'s `(fx_n, dfx_domega)` alone, the same numbers bit for bit,
     /// without the lateral force the driveline does not need.
     pub fn predict_longitudinal(&self, omega_radps: f64) -> (f64, f64) {
-        let Some((ready, s)) = self.slips(omega_radps) else {
+        let Some(s) = self.slips(omega_radps) else {
             return (0.0, 0.0);
         };
-        Self::fx_and_slope(ready, &s)
+        self.fx_and_slope(&s)
     }
 
     /// [`TireModel::commit`] at wheel spin `omega_radps`: the forces, and `state` advanced.
@@ -287,29 +277,25 @@ impl PreparedContact {
     }
 
     /// The wheel's slips at this spin, `None` (zero forces) when the contact transmits nothing.
-    fn slips(&self, omega_radps: f64) -> Option<(&Ready, slip::SlipStep)> {
-        match &self.kind {
-            Prepared::Ready(ready) if omega_radps.is_finite() => {
-                Some((ready, ready.slip.at_spin(omega_radps)))
-            }
-            _ => None,
-        }
+    fn slips(&self, omega_radps: f64) -> Option<slip::SlipStep> {
+        (self.kind == Prepared::Ready && omega_radps.is_finite())
+            .then(|| self.slip.at_spin(omega_radps))
     }
 
     /// `(fx_n, dfx/domega)` at the slips `s`: the Magic Formula's dFx/dkappa in closed form
     /// (see `AtSlipAngle::fx_and_slope`) times the slip step's dkappa/domega. A one-sided
     /// difference did this before: a second evaluation of Fx per wheel and tick, and ~1e-6
     /// relative off the derivative.
-    fn fx_and_slope(ready: &Ready, s: &slip::SlipStep) -> (f64, f64) {
+    fn fx_and_slope(&self, s: &slip::SlipStep) -> (f64, f64) {
         if s.dkappa_domega == 0.0 {
-            return (ready.mf.fx_n(s.kappa), 0.0);
+            return (self.mf.fx_n(s.kappa), 0.0);
         }
-        let (fx_n, dfx_dkappa) = ready.mf.fx_and_slope(s.kappa);
+        let (fx_n, dfx_dkappa) = self.mf.fx_and_slope(s.kappa);
         (fx_n, dfx_dkappa * s.dkappa_domega)
     }
 
     fn at_spin(&self, omega_radps: f64, with_derivative: bool) -> (ContactForces, TireState) {
-        let Some((ready, s)) = self.slips(omega_radps) else {
+        let Some(s) = self.slips(omega_radps) else {
             let state = match self.kind {
                 // a non-finite spin is an unusable input, whatever the load
                 Prepared::Reset if omega_radps.is_finite() => TireState::default(),
@@ -317,15 +303,15 @@ impl PreparedContact {
             };
             return (ContactForces::default(), state);
         };
-        let m = ready.mf.forces(s.kappa);
+        let (fx_n, fy_n) = self.mf.fx_fy(s.kappa);
         let dfx_domega = if with_derivative {
-            Self::fx_and_slope(ready, &s).1
+            self.fx_and_slope(&s).1
         } else {
             0.0
         };
         let forces = ContactForces {
-            fx_n: m.fx_n,
-            fy_n: m.fy_n,
+            fx_n,
+            fy_n,
             kappa: s.kappa,
             alpha_rad: s.alpha_rad,
             dfx_domega,
@@ -503,10 +489,8 @@ mod tests {
                                 ..input(fz, vx, vx * alpha_deg.to_radians().tan(), omega)
                             };
                             let prepared = m.prepare(&state, &inp, dt);
-                            let Prepared::Ready(ready) = &prepared.kind else {
-                                panic!("a wheel on the road");
-                            };
-                            let dkappa_domega = ready.slip.at_spin(omega).dkappa_domega;
+                            assert_eq!(prepared.kind, Prepared::Ready, "a wheel on the road");
+                            let dkappa_domega = prepared.slip.at_spin(omega).dkappa_domega;
                             let kx = combined_forces(&m.coefficients, fz, 0.0, 0.0, 0.0).kx_n;
                             let scale = kx * dkappa_domega.abs();
                             let fx_at = |w: f64| {
@@ -929,6 +913,164 @@ mod tests {
         );
         assert!(p.dfx_domega > 0.0);
         assert_ne!(s, state);
+    }
+
+    /// The coefficient sets the bit-for-bit test runs: the default (E = 0 in both weightings,
+    /// no VXLOW, PEX4 = 0), Chrono's Sedan PAC2002 file (PEX4 != 0, VXLOW) and an MF-Tyre 5.2
+    /// file with curved weightings (REX1, REY1 != 0: the kernels' full form).
+    fn coefficient_sets() -> Vec<(&'static str, MfCoefficients)> {
+        let file = |name: &str| {
+            let path = format!("{}/tests/fixtures/tir/{name}", env!("CARGO_MANIFEST_DIR"));
+            MfCoefficients::from_tir_file(&path).unwrap()
+        };
+        vec![
+            ("default", MfCoefficients::default()),
+            ("Sedan_Pac02Tire.tir", file("Sedan_Pac02Tire.tir")),
+            ("mf_185_80R14.tir", file("mf_185_80R14.tir")),
+        ]
+    }
+
+    fn force_bits(f: &ContactForces) -> [u64; 5] {
+        [f.fx_n, f.fy_n, f.kappa, f.alpha_rad, f.dfx_domega].map(f64::to_bits)
+    }
+
+    fn state_bits(s: &TireState) -> [u64; 2] {
+        [s.deflection_x_m, s.deflection_y_m].map(f64::to_bits)
+    }
+
+    /// The tick's path (one `prepare`, `predict_longitudinal` and `predict` at the old spin,
+    /// `commit` at the new one) and `TireModel::predict` / `commit` give the numbers of the
+    /// contact as it was at c4ba6df (`super::super::reference`, a frozen copy of that code) bit
+    /// for bit, over loads (none, below the relaxation floor, light to heavy), speeds (reversing,
+    /// standstill, below VXLOW, rolling), slip angles, slip ratios on both sides of the peaks,
+    /// cambers, road friction scales (dry, wet, ice, none), carcass states inside and outside
+    /// the low-speed caps and three coefficient sets; and `combined_forces_scaled` gives the
+    /// frozen one's `MfForces` over a grid of slips, cambers and shift scales.
+    #[test]
+    fn the_tick_path_is_the_plain_contact_bit_for_bit() {
+        use super::super::reference;
+        let mut compared = 0;
+        for (name, c) in coefficient_sets() {
+            let m = TireModel::new(c.clone());
+            let fnomin = c.fnomin_n;
+            for load in [0.0, -0.1, 0.004, 0.3, 1.0, 1.9] {
+                let fz = load * fnomin;
+                for vx in [-9.0f64, 0.0, 0.3, 2.5, 27.0] {
+                    for (vy, camber) in [(0.0, 0.0), (-1.4, 0.05), (0.35, -0.03), (2.0, 0.0)] {
+                        for kappa in [-0.7, -0.04, 0.0, 0.015, 0.35] {
+                            for mu in [1.0, 0.55, 0.1, 0.0] {
+                                for (u, v) in [(0.0, 0.0), (0.004, -0.002), (-0.3, 0.2)] {
+                                    let state = TireState {
+                                        deflection_x_m: u,
+                                        deflection_y_m: v,
+                                    };
+                                    let speed = vx.abs().max(0.5);
+                                    let omega = (vx + speed * kappa) / RE;
+                                    // the driveline moves the spin within the tick
+                                    let omega_new = omega * 1.01 + 0.3;
+                                    let inp = ContactInput {
+                                        camber_rad: camber,
+                                        friction_scale: mu,
+                                        ..input(fz, vx, vy, omega)
+                                    };
+                                    let dt = 0.005;
+                                    let at = format!(
+                                        "{name}: Fz {fz} vx {vx} vy {vy} camber {camber} \
+                                         kappa {kappa} mu {mu} state {u} {v}"
+                                    );
+                                    let (want_p, want_l, _, _) =
+                                        reference::contact(&c, &state, &inp, dt, omega);
+                                    let (_, _, want_c, want_s) =
+                                        reference::contact(&c, &state, &inp, dt, omega_new);
+                                    let prepared = m.prepare(&state, &inp, dt);
+                                    let l = prepared.predict_longitudinal(omega);
+                                    assert_eq!(
+                                        [l.0.to_bits(), l.1.to_bits()],
+                                        [want_l.0.to_bits(), want_l.1.to_bits()],
+                                        "predict_longitudinal at {at}"
+                                    );
+                                    assert_eq!(
+                                        force_bits(&prepared.predict(omega)),
+                                        force_bits(&want_p),
+                                        "predict at {at}"
+                                    );
+                                    let mut s = state;
+                                    let f = prepared.commit(omega_new, &mut s);
+                                    assert_eq!(force_bits(&f), force_bits(&want_c), "commit {at}");
+                                    assert_eq!(state_bits(&s), state_bits(&want_s), "state {at}");
+                                    // the model's own one-call forms
+                                    assert_eq!(
+                                        force_bits(&m.predict(&state, &inp, dt)),
+                                        force_bits(&want_p),
+                                        "TireModel::predict at {at}"
+                                    );
+                                    let mut s = state;
+                                    let at_new = ContactInput {
+                                        omega_radps: omega_new,
+                                        ..inp
+                                    };
+                                    let f = m.commit(&mut s, &at_new, dt);
+                                    assert_eq!(force_bits(&f), force_bits(&want_c), "{at}");
+                                    assert_eq!(state_bits(&s), state_bits(&want_s), "{at}");
+                                    compared += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            // the steady-state Magic Formula itself, shifts faded and not
+            for fz in [0.0, 0.02 * fnomin, 0.7 * fnomin, 1.6 * fnomin] {
+                for kappa in [-0.9, -0.08, 0.0, 0.03, 0.5, f64::NAN] {
+                    for alpha in [-0.5, -0.05, 0.0, 0.02, 0.3] {
+                        for gamma in [0.0, 0.06, -0.02] {
+                            for shift in [1.0, 0.4, 0.0] {
+                                let got =
+                                    combined_forces_scaled(&c, fz, kappa, alpha, gamma, shift);
+                                let want = reference::combined_forces_scaled(
+                                    &c, fz, kappa, alpha, gamma, shift,
+                                );
+                                let bits = |f: &super::super::MfForces| {
+                                    [
+                                        f.fx_n,
+                                        f.fy_n,
+                                        f.fx0_n,
+                                        f.fy0_n,
+                                        f.mu_x,
+                                        f.mu_y,
+                                        f.kx_n,
+                                        f.ky_n_per_rad,
+                                        f.gxa,
+                                        f.gyk,
+                                        f.svyk_n,
+                                    ]
+                                    .map(f64::to_bits)
+                                };
+                                assert_eq!(
+                                    bits(&got),
+                                    bits(&want),
+                                    "{name}: Fz {fz} kappa {kappa} alpha {alpha} gamma {gamma} \
+                                     shift {shift}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            // a spin that is not a number: zero forces, the state kept
+            let state = TireState {
+                deflection_x_m: 0.01,
+                deflection_y_m: 0.0,
+            };
+            let inp = input(0.8 * fnomin, 12.0, 0.2, f64::NAN);
+            let (want_p, _, want_c, want_s) = reference::contact(&c, &state, &inp, 0.005, f64::NAN);
+            let mut s = state;
+            let p = m.prepare(&state, &inp, 0.005);
+            assert_eq!(force_bits(&p.predict(f64::NAN)), force_bits(&want_p));
+            assert_eq!(force_bits(&p.commit(f64::NAN, &mut s)), force_bits(&want_c));
+            assert_eq!(state_bits(&s), state_bits(&want_s));
+        }
+        assert_eq!(compared, 3 * 6 * 5 * 4 * 5 * 4 * 3);
     }
 
     /// Steady forces at these practical slips on a road of friction scale `s`: the transient

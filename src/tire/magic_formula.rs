@@ -116,7 +116,9 @@ pub(crate) fn sin_2atan(x: f64) -> f64 {
     }
 }
 
-/// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
+/// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a); the
+/// tick uses [`LoadPoint`], which holds it with the nominal load.
+#[cfg(test)]
 pub fn load_change(c: &MfCoefficients, fz_n: f64) -> f64 {
     let fz0 = nominal_load_n(c);
     (fz_n - fz0) / fz0
@@ -125,6 +127,64 @@ pub fn load_change(c: &MfCoefficients, fz_n: f64) -> f64 {
 /// The scaled nominal load Fz0' = FNOMIN * LFZO, kept away from zero.
 pub fn nominal_load_n(c: &MfCoefficients) -> f64 {
     nonzero(c.fnomin_n * c.lfzo)
+}
+
+/// The load-only quantities of one wheel at one step, worked out once and shared by the
+/// relaxation lengths ([`super::slip`]) and both Magic Formula curves: the load, the scaled
+/// nominal load Fz0' (4.E1) and the normalised load change dfz (4.E2a). `dfz` is
+/// [`load_change`]'s number bit for bit (the same quotient of the same operands).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LoadPoint {
+    /// Wheel load Fz, N.
+    pub fz_n: f64,
+    /// Fz0' = FNOMIN * LFZO, kept away from zero ([`nominal_load_n`]), N.
+    pub fz0_n: f64,
+    /// (Fz - Fz0') / Fz0'.
+    pub dfz: f64,
+}
+
+impl LoadPoint {
+    /// The load point of `c` at load `fz_n`.
+    #[inline(always)]
+    pub(crate) fn new(c: &MfCoefficients, fz_n: f64) -> Self {
+        let fz0_n = nominal_load_n(c);
+        Self {
+            fz_n,
+            fz0_n,
+            dfz: (fz_n - fz0_n) / fz0_n,
+        }
+    }
+}
+
+/// The friction scaling factors LMUX and LMUY on a road of friction scale `s` (see
+/// `ContactInput::friction_scale`): `c.lmux * s` and `c.lmuy * s`, each product formed once,
+/// as the copy of the coefficient set with those two fields multiplied by `s` had them, so
+/// carrying these two numbers instead of the 1.2 kB copy gives the same forces bit for bit.
+/// On the property file's own surface (exactly 1) they are the file's own values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RoadFriction {
+    /// LMUX on this road.
+    pub lmux: f64,
+    /// LMUY on this road.
+    pub lmuy: f64,
+}
+
+impl RoadFriction {
+    /// LMUX and LMUY of `c` on a road of friction scale `scale`.
+    #[inline(always)]
+    pub(crate) fn of(c: &MfCoefficients, scale: f64) -> Self {
+        if scale == 1.0 {
+            Self {
+                lmux: c.lmux,
+                lmuy: c.lmuy,
+            }
+        } else {
+            Self {
+                lmux: c.lmux * scale,
+                lmuy: c.lmuy * scale,
+            }
+        }
+    }
 }
 
 /// `x` with its magnitude raised to at least [`TINY`], keeping the sign (zero counts as positive).
@@ -158,18 +218,18 @@ fn sign(x: f64) -> f64 {
 /// (1 for the plain Magic Formula; see [`combined_forces_scaled`]).
 fn longitudinal_curve(
     c: &MfCoefficients,
-    fz_n: f64,
-    dfz: f64,
+    load: &LoadPoint,
+    lmux: f64,
     kappa: f64,
     gamma_rad: f64,
     shift_scale: f64,
 ) -> Curve {
-    LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale).curve(kappa)
+    LongitudinalShape::new(c, load, lmux, gamma_rad, shift_scale).curve(kappa)
 }
 
 /// The pure longitudinal curve (4.E9)-(4.E18) with everything worked out that does not depend on
 /// the slip: all of it but the sign of `kappa + SHx` in Ex (4.E14), through `PEX4`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct LongitudinalShape {
     b: f64,
     c: f64,
@@ -183,14 +243,23 @@ struct LongitudinalShape {
 }
 
 impl LongitudinalShape {
-    fn new(c: &MfCoefficients, fz_n: f64, dfz: f64, gamma_rad: f64, shift_scale: f64) -> Self {
+    /// `lmux`: LMUX on this road ([`RoadFriction`]).
+    #[inline(always)]
+    fn new(
+        c: &MfCoefficients,
+        load: &LoadPoint,
+        lmux: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) -> Self {
+        let (fz_n, dfz) = (load.fz_n, load.dfz);
         let sh = (c.phx1 + c.phx2 * dfz) * c.lhx * shift_scale; // (4.E17)
         let cx = c.pcx1 * c.lcx; // (4.E11)
-        let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * c.lmux; // (4.E13)
+        let mu_x = (c.pdx1 + c.pdx2 * dfz) * (1.0 - c.pdx3 * gamma_rad * gamma_rad) * lmux; // (4.E13)
         let dx = mu_x * fz_n; // (4.E12)
         let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
         let bx = kx / nonzero(cx * dx); // (4.E16)
-        let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * c.lmux * shift_scale; // (4.E18)
+        let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * lmux * shift_scale; // (4.E18)
         Self {
             b: bx,
             c: cx,
@@ -220,20 +289,20 @@ impl LongitudinalShape {
 }
 
 /// Pure lateral slip curve, (4.E19)-(4.E28), MF 5.2 camber terms. Returns the curve and the
-/// cornering stiffness Ky.
+/// cornering stiffness Ky. `lmuy`: LMUY on this road ([`RoadFriction`]).
 fn lateral_curve(
     c: &MfCoefficients,
-    fz_n: f64,
-    dfz: f64,
+    load: &LoadPoint,
+    lmuy: f64,
     alpha_rad: f64,
     gamma_rad: f64,
     shift_scale: f64,
 ) -> (Curve, f64) {
-    let fz0 = nominal_load_n(c);
+    let (fz_n, fz0, dfz) = (load.fz_n, load.fz0_n, load.dfz);
     let sh = ((c.phy1 + c.phy2 * dfz) * c.lhy + c.phy3 * gamma_rad) * shift_scale; // (4.E27)
     let alpha_y = alpha_rad + sh; // (4.E20)
     let cy = c.pcy1 * c.lcy; // (4.E21)
-    let mu_y = (c.pdy1 + c.pdy2 * dfz) * (1.0 - c.pdy3 * gamma_rad * gamma_rad) * c.lmuy; // (4.E23)
+    let mu_y = (c.pdy1 + c.pdy2 * dfz) * (1.0 - c.pdy3 * gamma_rad * gamma_rad) * lmuy; // (4.E23)
     let dy = mu_y * fz_n; // (4.E22)
     let ey =
         ((c.pey1 + c.pey2 * dfz) * (1.0 - (c.pey3 + c.pey4 * gamma_rad) * sign(alpha_y)) * c.ley)
@@ -246,7 +315,7 @@ fn lateral_curve(
     let by = ky / nonzero(cy * dy); // (4.E26)
     let sv = fz_n
         * ((c.pvy1 + c.pvy2 * dfz) * c.lvy + (c.pvy3 + c.pvy4 * dfz) * gamma_rad)
-        * c.lmuy
+        * lmuy
         * shift_scale; // (4.E28)
     (
         Curve {
@@ -285,7 +354,13 @@ fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
     let bx = b * x;
     let v = kernel_argument(bx, e);
     let angle = c * v.atan();
-    let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
+    // With E = 0 and a finite B x the bracket is `1 - 0 + 0 / (1 + (B x)^2)` = 1 exactly and
+    // `x * 1` is `x`: the same number without the division (as in `kernel_argument`).
+    let dv_db = if e == 0.0 && bx.is_finite() {
+        x
+    } else {
+        x * (1.0 - e + e / (1.0 + bx * bx))
+    };
     (angle.cos(), -c * angle.sin() / (1.0 + v * v) * dv_db)
 }
 
@@ -315,7 +390,7 @@ fn clamped_shift_scale(shift_scale: f64) -> f64 {
 /// angle (the driveline's prediction with its slope, [`Self::fx_and_slope`], then the commit),
 /// so this part is done once.
 /// [`Self::forces`] gives [`combined_forces_scaled`] bit for bit (that function is this one).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct AtSlipAngle {
     /// Load, slip angle and camber are usable (else every force is 0).
     usable: bool,
@@ -353,15 +428,43 @@ impl AtSlipAngle {
         gamma_rad: f64,
         shift_scale: f64,
     ) -> Self {
-        let usable = has_load(fz_n) && alpha_rad.is_finite() && gamma_rad.is_finite();
+        let has_load = has_load(fz_n);
+        let usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
         // Unusable inputs are never evaluated (`forces` returns zeros first); a load of 1 N keeps
         // the arithmetic below quiet for them.
         let fz_n = if usable { fz_n } else { 1.0 };
+        let load = LoadPoint::new(c, fz_n);
+        Self::at(
+            c,
+            &load,
+            has_load,
+            RoadFriction::of(c, 1.0),
+            alpha_rad,
+            gamma_rad,
+            shift_scale,
+        )
+    }
+
+    /// [`Self::new`] at a load point worked out already (`has_load`: the load is finite and
+    /// positive) on a road of these friction factors: the tick's own path, which shares the
+    /// load point with the relaxation lengths and the friction factors with the slip caps.
+    /// Inlined into its callers so that its few hundred bytes are written where they are kept.
+    #[inline(always)]
+    pub(crate) fn at(
+        c: &MfCoefficients,
+        load: &LoadPoint,
+        has_load: bool,
+        road: RoadFriction,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) -> Self {
+        let usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
+        let (fz_n, dfz) = (load.fz_n, load.dfz);
         let shift_scale = clamped_shift_scale(shift_scale);
-        let dfz = load_change(c, fz_n);
-        let fx_shape = LongitudinalShape::new(c, fz_n, dfz, gamma_rad, shift_scale);
+        let fx_shape = LongitudinalShape::new(c, load, road.lmux, gamma_rad, shift_scale);
         let shxa = c.rhx1; // (4.E57)
-        let (fy_curve, ky) = lateral_curve(c, fz_n, dfz, alpha_rad, gamma_rad, shift_scale);
+        let (fy_curve, ky) = lateral_curve(c, load, road.lmuy, alpha_rad, gamma_rad, shift_scale);
         let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
         let mu_y = fy_curve.d / fz_n;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
@@ -447,6 +550,29 @@ impl AtSlipAngle {
         self.longitudinal(kappa).0
     }
 
+    /// `(self.forces(kappa).fx_n, self.forces(kappa).fy_n)`, the same numbers bit for bit, without
+    /// the parts of [`MfForces`] the contact does not report (mu_x's division, Kx): the commit's
+    /// evaluation.
+    pub(crate) fn fx_fy(&self, kappa: f64) -> (f64, f64) {
+        if !self.usable || !kappa.is_finite() {
+            return (0.0, 0.0);
+        }
+        let fx = self.longitudinal(kappa).0;
+        (fx, self.lateral(kappa).0)
+    }
+
+    /// Fy under combined slip at `kappa`, (4.E58)-(4.E67), with Gyk and SVyk.
+    #[inline(always)]
+    fn lateral(&self, kappa: f64) -> (f64, f64, f64) {
+        let kappa_s = kappa + self.shyk; // (4.E61)
+        let gyk = normalised(
+            weighting_kernel(self.byk, self.cyk, self.eyk, kappa_s),
+            self.gyk_at_zero,
+        ); // (4.E59)
+        let svyk = self.dvyk_n * (self.rvy5 * (self.rvy6 * kappa).atan()).sin() * self.lvyka; // (4.E66)
+        (gyk * self.fy0_n + svyk, gyk, svyk) // (4.E58)
+    }
+
     /// All combined-slip forces at slip ratio `kappa`.
     pub(crate) fn forces(&self, kappa: f64) -> MfForces {
         if !self.usable || !kappa.is_finite() {
@@ -454,14 +580,7 @@ impl AtSlipAngle {
         }
         let (fx, fx_curve, fx0, gxa) = self.longitudinal(kappa);
         let fz_n = self.fz_n;
-        // Fy under combined slip, (4.E58)-(4.E67).
-        let kappa_s = kappa + self.shyk; // (4.E61)
-        let gyk = normalised(
-            weighting_kernel(self.byk, self.cyk, self.eyk, kappa_s),
-            self.gyk_at_zero,
-        ); // (4.E59)
-        let svyk = self.dvyk_n * (self.rvy5 * (self.rvy6 * kappa).atan()).sin() * self.lvyka; // (4.E66)
-        let fy = gyk * self.fy0_n + svyk; // (4.E58)
+        let (fy, gyk, svyk) = self.lateral(kappa);
         MfForces {
             fx_n: fx,
             fy_n: fy,
@@ -514,13 +633,23 @@ pub fn combined_forces_scaled(
 /// the relaxation length this is the carcass deflection whose spring force equals the friction
 /// limit: the most a tyre at rest can hold (see [`super::slip`]). `None` for an axis whose slip
 /// stiffness vanishes (or `fz_n <= 0`).
+#[cfg(test)]
 pub fn friction_limited_slips(c: &MfCoefficients, fz_n: f64) -> (Option<f64>, Option<f64>) {
-    if !has_load(fz_n) {
+    friction_limited_slips_at(c, &LoadPoint::new(c, fz_n), RoadFriction::of(c, 1.0))
+}
+
+/// [`friction_limited_slips`] at a load point worked out already, on a road of these friction
+/// factors (the slip caps of a tick on a wet road: the peaks there are lower).
+pub(crate) fn friction_limited_slips_at(
+    c: &MfCoefficients,
+    load: &LoadPoint,
+    road: RoadFriction,
+) -> (Option<f64>, Option<f64>) {
+    if !has_load(load.fz_n) {
         return (None, None);
     }
-    let dfz = load_change(c, fz_n);
-    let x = longitudinal_curve(c, fz_n, dfz, 0.0, 0.0, 1.0);
-    let (y, ky) = lateral_curve(c, fz_n, dfz, 0.0, 0.0, 1.0);
+    let x = longitudinal_curve(c, load, road.lmux, 0.0, 0.0, 1.0);
+    let (y, ky) = lateral_curve(c, load, road.lmuy, 0.0, 0.0, 1.0);
     let ratio = |d: f64, k: f64| {
         if k.abs() > TINY {
             Some((d / k).abs())

@@ -93,7 +93,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::coefficients::MfCoefficients;
-use super::magic_formula::{friction_limited_slips, load_change, nominal_load_n, sin_2atan};
+#[cfg(test)]
+use super::magic_formula::friction_limited_slips;
+use super::magic_formula::{LoadPoint, RoadFriction, friction_limited_slips_at, sin_2atan};
 
 /// `VXLOW` when the coefficients have none, m/s: the value of every PAC2002 file at hand (the
 /// five in Chrono's data, including Sedan_Pac02Tire.tir whose relaxation coefficients the
@@ -138,8 +140,14 @@ pub fn relaxation_lengths_cambered_m(c: &MfCoefficients, fz_n: f64, gamma_rad: f
     } else {
         0.0
     };
-    let fz0 = nominal_load_n(c);
-    let dfz = load_change(c, fz);
+    relaxation_lengths_at(c, &LoadPoint::new(c, fz), gamma)
+}
+
+/// [`relaxation_lengths_cambered_m`] at a load point worked out already, whose load is finite
+/// and not negative, and a finite camber: the same numbers bit for bit.
+#[inline(always)]
+fn relaxation_lengths_at(c: &MfCoefficients, load: &LoadPoint, gamma: f64) -> (f64, f64) {
+    let (fz, fz0, dfz) = (load.fz_n, load.fz0_n, load.dfz);
     let r0 = c.unloaded_radius_m;
     let sigma_kappa = fz * (c.ptx1 + c.ptx2 * dfz) * (-c.ptx3 * dfz).exp() * r0 / fz0 * c.lsgkp;
     let pty2_fz0 = c.pty2 * fz0;
@@ -208,13 +216,13 @@ pub(crate) struct SlipStep {
     pub shift_scale: f64,
 }
 
-/// Deflection after one backward-Euler step of `du/dt = -slip_velocity - speed u / sigma`, the
-/// rate of change it implies, and the derivatives of both with respect to `slip_velocity`.
+/// Deflection after one backward-Euler step of `du/dt = -slip_velocity - speed u / sigma` and
+/// the rate of change it implies. (Their derivatives with respect to `slip_velocity`, `-dt /
+/// lag` and `-1 / lag` inside the limit and 0 at it, are needed only for the longitudinal axis,
+/// whose step [`SpinFree::at_spin`] writes out with its spin-free terms hoisted.)
 struct AxisStep {
     next_m: f64,
     rate_mps: f64,
-    dnext_dslip: f64,
-    drate_dslip: f64,
 }
 
 /// One axis of the deflection update; `limit_m` is the largest deflection the contact patch can
@@ -235,8 +243,6 @@ fn axis_step(
         AxisStep {
             next_m: unclamped,
             rate_mps: rate,
-            dnext_dslip: -dt_s / lag,
-            drate_dslip: -1.0 / lag,
         }
     } else {
         // The contact patch slides: the deflection sits at the limit and does not move with the
@@ -244,8 +250,6 @@ fn axis_step(
         AxisStep {
             next_m: limit_m.copysign(unclamped),
             rate_mps: 0.0,
-            dnext_dslip: 0.0,
-            drate_dslip: 0.0,
         }
     }
 }
@@ -265,27 +269,40 @@ pub(crate) fn step(
 }
 
 /// The part of one slip [`step`] that does not depend on the wheel spin: the relaxation
-/// lengths, the low-speed weight, the caps and the whole lateral axis (the slip angle). The
-/// driveline asks for the slips of one wheel at two spins a tick (its prediction, then the
-/// commit with the new spin); this is worked out once for both. [`Self::at_spin`] gives
-/// [`step`] bit for bit (that function is this one).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// lengths, the low-speed weight, the caps, the whole lateral axis (the slip angle) and of the
+/// longitudinal axis every term of `axis_step` that does not involve the slip velocity (the
+/// lag, the relaxation term of the rate, the limit, the damping factor and dkappa/domega on
+/// either side of the cap). The driveline asks for the slips of one wheel at two spins a tick
+/// (its prediction, then the commit with the new spin); this is worked out once for both.
+/// [`Self::at_spin`] gives [`step`] bit for bit (that function is this one): each hoisted term
+/// is a whole sub-expression of `axis_step`, evaluated in the same order on the same operands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct SpinFree {
     dt_s: f64,
-    speed_mps: f64,
     vx_mps: f64,
     effective_radius_m: f64,
     sigma_kappa_m: f64,
-    w: f64,
-    shift_scale: f64,
-    limit_x: f64,
+    /// `1 + dt |Vx| / sigma_kappa`, the backward-Euler lag of the longitudinal axis.
+    lag_x: f64,
+    /// `|Vx| u0 / sigma_kappa`, m/s: the relaxation part of the deflection rate.
+    relaxing_x_mps: f64,
+    /// The largest longitudinal deflection the patch holds, m (infinite from VXLOW up).
+    limit_x_m: f64,
+    /// `w T_x`, s: the low-speed damping time of the longitudinal axis (0 from VXLOW up).
+    damping_x_s: f64,
+    /// dkappa/domega while the deflection is inside its limit, per rad/s.
+    dkappa_domega_free: f64,
+    /// dkappa/domega while the deflection sits at its limit (the patch slides), per rad/s.
+    dkappa_domega_held: f64,
     deflection_x_m: f64,
     next_y_m: f64,
     alpha_rad: f64,
+    shift_scale: f64,
 }
 
 impl SpinFree {
     /// Everything of [`step`] but the longitudinal axis; `k.omega_radps` is not read.
+    #[cfg(test)]
     pub(crate) fn new(
         c: &MfCoefficients,
         state: &TireState,
@@ -293,8 +310,41 @@ impl SpinFree {
         k: &SlipKinematics,
         dt_s: f64,
     ) -> Self {
+        // what `relaxation_lengths_cambered_m` makes of a load and a camber that are not usable
+        let fz = if fz_n.is_finite() { fz_n.max(0.0) } else { 0.0 };
+        let gamma = if k.camber_rad.is_finite() {
+            k.camber_rad
+        } else {
+            0.0
+        };
+        let k = SlipKinematics {
+            camber_rad: gamma,
+            ..*k
+        };
+        Self::at_load(
+            c,
+            state,
+            &LoadPoint::new(c, fz),
+            RoadFriction::of(c, 1.0),
+            &k,
+            dt_s,
+        )
+    }
+
+    /// [`Self::new`] at a load point worked out already (its load finite and not negative, the
+    /// camber finite) on a road of these friction factors (they set the caps below VXLOW):
+    /// the tick's own path. Inlined so that it is written where the prepared contact is kept.
+    #[inline(always)]
+    pub(crate) fn at_load(
+        c: &MfCoefficients,
+        state: &TireState,
+        load: &LoadPoint,
+        road: RoadFriction,
+        k: &SlipKinematics,
+        dt_s: f64,
+    ) -> Self {
         let dt = if dt_s.is_finite() { dt_s.max(0.0) } else { 0.0 };
-        let (sigma_kappa, sigma_alpha) = relaxation_lengths_cambered_m(c, fz_n, k.camber_rad);
+        let (sigma_kappa, sigma_alpha) = relaxation_lengths_at(c, load, k.camber_rad);
         let speed = k.vx_mps.abs();
         let w = low_speed_weight(k.vx_mps, low_speed_threshold_mps(c));
         let shift_scale = 1.0 - w;
@@ -303,7 +353,7 @@ impl SpinFree {
         // Needed only below VXLOW (w > 0); from VXLOW up the cap is infinite whatever the hold,
         // so the two pure-slip curves it takes are not evaluated there.
         let (hold_x, hold_y) = if w > 0.0 {
-            friction_limited_slips(c, fz_n)
+            friction_limited_slips_at(c, load, road)
         } else {
             (None, None)
         };
@@ -325,18 +375,30 @@ impl SpinFree {
         );
         // w = 0 from VXLOW up: v_eff = v exactly, no damping term.
         let v_eff = y.next_m + w * DAMPING_TIME_Y_S * y.rate_mps;
+        // The spin-free terms of `axis_step` for the longitudinal axis, each as it writes them.
+        let lag_x = 1.0 + dt * speed / sigma_kappa;
+        let damping_x_s = w * DAMPING_TIME_X_S;
+        // `at_spin`'s `-du_eff/dVsx Re / sigma_kappa` on each side of the cap, with `axis_step`'s
+        // derivatives there: (-dt / lag, -1 / lag) inside, (0, 0) at the limit.
+        let dkappa_domega = |dnext_dslip: f64, drate_dslip: f64| {
+            let du_eff_dvsx = dnext_dslip + damping_x_s * drate_dslip;
+            -du_eff_dvsx * k.effective_radius_m / sigma_kappa
+        };
         Self {
             dt_s: dt,
-            speed_mps: speed,
             vx_mps: k.vx_mps,
             effective_radius_m: k.effective_radius_m,
             sigma_kappa_m: sigma_kappa,
-            w,
-            shift_scale,
-            limit_x,
+            lag_x,
+            relaxing_x_mps: speed * state.deflection_x_m / sigma_kappa,
+            limit_x_m: limit_x * sigma_kappa,
+            damping_x_s,
+            dkappa_domega_free: dkappa_domega(-dt / lag_x, -1.0 / lag_x),
+            dkappa_domega_held: dkappa_domega(0.0, 0.0),
             deflection_x_m: state.deflection_x_m,
             next_y_m: y.next_m,
             alpha_rad: (-v_eff / sigma_alpha).atan(),
+            shift_scale,
         }
     }
 
@@ -350,26 +412,33 @@ impl SpinFree {
         self.shift_scale
     }
 
-    /// The step at wheel spin `omega_radps`.
+    /// The step at wheel spin `omega_radps`: `axis_step` of the longitudinal axis with its
+    /// spin-free terms taken from `self`.
+    #[inline]
     pub(crate) fn at_spin(&self, omega_radps: f64) -> SlipStep {
-        let (w, sigma_kappa) = (self.w, self.sigma_kappa_m);
+        let sigma_kappa = self.sigma_kappa_m;
         let vsx = self.vx_mps - omega_radps * self.effective_radius_m;
-        let x = axis_step(
-            self.deflection_x_m,
-            vsx,
-            self.speed_mps,
-            sigma_kappa,
-            self.dt_s,
-            self.limit_x * sigma_kappa,
-        );
+        let unclamped = (self.deflection_x_m - self.dt_s * vsx) / self.lag_x;
+        let (next_m, rate_mps, dkappa_domega) = if unclamped.abs() <= self.limit_x_m {
+            // (u1 - u0)/dt written out, so that dt = 0 gives the instantaneous rate.
+            (
+                unclamped,
+                (-vsx - self.relaxing_x_mps) / self.lag_x,
+                self.dkappa_domega_free,
+            )
+        } else {
+            // The contact patch slides: the deflection sits at the limit.
+            (
+                self.limit_x_m.copysign(unclamped),
+                0.0,
+                self.dkappa_domega_held,
+            )
+        };
         // w = 0 from VXLOW up: u_eff = u exactly, no damping term.
-        let u_eff = x.next_m + w * DAMPING_TIME_X_S * x.rate_mps;
-        // Vsx = vx - omega Re, so d/d omega = -Re d/d Vsx.
-        let du_eff_dvsx = x.dnext_dslip + w * DAMPING_TIME_X_S * x.drate_dslip;
-        let dkappa_domega = -du_eff_dvsx * self.effective_radius_m / sigma_kappa;
+        let u_eff = next_m + self.damping_x_s * rate_mps;
         SlipStep {
             next: TireState {
-                deflection_x_m: x.next_m,
+                deflection_x_m: next_m,
                 deflection_y_m: self.next_y_m,
             },
             kappa: u_eff / sigma_kappa,
