@@ -200,6 +200,18 @@ pub(super) fn solve_reduced_sparse(
     true
 }
 
+/// Solves the upper triangle of the column-major `q x q` factors `s` (on and above the diagonal)
+/// for `y` in place, from the last row up.
+fn back_substitute(s: &[f64], q: usize, y: &mut [f64]) {
+    for i in (0..q).rev() {
+        let mut t = y[i];
+        for c in i + 1..q {
+            t -= s[i + c * q] * y[c];
+        }
+        y[i] = t / s[i + i * q];
+    }
+}
+
 /// Step `i`'s partial pivoting of the column-major `q x q` system `s y' = y`: the row from `i` on
 /// with the largest magnitude in column `i` (the first of equals) is swapped into row `i`, in
 /// `s` from column `i` on and in `y`. `false` when that column is zero there (singular).
@@ -262,13 +274,7 @@ fn solve_small_by_columns(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
             }
         }
     }
-    for i in (0..q).rev() {
-        let mut t = y[i];
-        for c in i + 1..q {
-            t -= s[i + c * q] * y[c];
-        }
-        y[i] = t / s[i + i * q];
-    }
+    back_substitute(s, q, y);
     true
 }
 
@@ -293,12 +299,6 @@ fn solve_small(s: &mut [f64], q: usize, y: &mut [f64]) -> bool {
             y[r] -= l * y[i];
         }
     }
-    for i in (0..q).rev() {
-        let mut t = y[i];
-        for c in i + 1..q {
-            t -= s[i + c * q] * y[c];
-        }
-        y[i] = t / s[i + i * q];
-    }
+    back_substitute(s, q, y);
     true
 }

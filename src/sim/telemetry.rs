@@ -114,27 +114,12 @@ impl Sample {
     }
 }
 
-/// Builds the sample from the car after the step. `prev` supplies the previous velocity (for the
-/// lateral acceleration) and heading (for unwrapping).
-pub fn sample_car(
-    t_s: f64,
-    dt_s: f64,
-    car: &Car,
-    tf: &Transform,
-    vel: &Velocity,
-    command: &DriveCommand,
-    prev: Option<(&Sample, DVec3)>,
-) -> (Sample, DVec3) {
-    let mut s = Sample::default();
-    let v = sample_car_into(&mut s, t_s, dt_s, car, tf, vel, command, prev);
-    (s, v)
-}
-
-/// [`sample_car`] written into `s`, whose shaft-speed vector is reused: the tick's sample costs
-/// no allocation (a fresh `Sample` a tick was a malloc and a free per car and tick). Every field
-/// of `s` is overwritten. Returns the body's velocity.
+/// Builds the sample from the car after the step into `s`, whose shaft-speed vector is reused:
+/// the tick's sample costs no allocation (a fresh `Sample` a tick was a malloc and a free per car
+/// and tick). Every field of `s` is overwritten. `prev` supplies the previous velocity (for the
+/// lateral acceleration) and heading (for unwrapping). Returns the body's velocity.
 #[allow(clippy::too_many_arguments)]
-fn sample_car_into(
+pub fn sample_car(
     s: &mut Sample,
     t_s: f64,
     dt_s: f64,
@@ -440,7 +425,7 @@ pub(super) fn sample_tick(
         ..
     } = telemetry;
     let prev = latest.as_ref().map(|s| (s, *latest_velocity));
-    let v = sample_car_into(scratch, t, dt, car, tf, vel, command, prev);
+    let v = sample_car(scratch, t, dt, car, tf, vel, command, prev);
     let sample = &telemetry.scratch;
     let finite = sample.is_finite() && !car.non_finite_force;
     if finite {
