@@ -33,7 +33,7 @@ use super::coefficients::MfCoefficients;
 
 /// Smallest magnitude used for a denominator, so degenerate coefficients (zero friction, zero
 /// load) give finite forces instead of NaN.
-const TINY: f64 = 1e-12;
+pub(super) const TINY: f64 = 1e-12;
 
 /// Steady-state forces and the intermediate quantities that tests and callers find useful.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -65,17 +65,17 @@ pub struct MfForces {
 /// The shape of one pure-slip Magic Formula curve, `y = D sin(C atan(B x - E (B x - atan(B x)))) + SV`
 /// with `x = slip + SH`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Curve {
-    b: f64,
-    c: f64,
-    d: f64,
-    e: f64,
-    sh: f64,
-    sv: f64,
+pub(super) struct Curve {
+    pub(super) b: f64,
+    pub(super) c: f64,
+    pub(super) d: f64,
+    pub(super) e: f64,
+    pub(super) sh: f64,
+    pub(super) sv: f64,
 }
 
 impl Curve {
-    fn eval(&self, slip: f64) -> f64 {
+    pub(super) fn eval(&self, slip: f64) -> f64 {
         let x = slip + self.sh;
         let bx = self.b * x;
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
@@ -85,7 +85,7 @@ impl Curve {
     /// angle), the slope from the same two arctangents: with `u = B x - E (B x - atan(B x))`,
     /// `dy/dx = D C cos(C atan u) / (1 + u^2) * B (1 - E + E / (1 + (B x)^2))`, E held at its
     /// value on this side of `x = 0` (where PEX4 may make it jump).
-    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
+    pub(super) fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
         let x = slip + self.sh;
         let bx = self.b * x;
         let u = bx - self.e * (bx - bx.atan());
@@ -101,7 +101,7 @@ impl Curve {
 /// `cos(atan x)` as `1 / sqrt(1 + x^2)`: the same function (cos(atan x) = 1 / sqrt(1 + x^2) for
 /// every real x), one square root instead of an arctangent and a cosine. It may differ from the
 /// two-call form in the last bit; no libm call is approximated.
-fn cos_atan(x: f64) -> f64 {
+pub(super) fn cos_atan(x: f64) -> f64 {
     1.0 / (1.0 + x * x).sqrt()
 }
 
@@ -188,7 +188,7 @@ impl RoadFriction {
 }
 
 /// `x` with its magnitude raised to at least [`TINY`], keeping the sign (zero counts as positive).
-fn nonzero(x: f64) -> f64 {
+pub(super) fn nonzero(x: f64) -> f64 {
     if x.abs() >= TINY {
         x
     } else if x < 0.0 {
@@ -200,11 +200,11 @@ fn nonzero(x: f64) -> f64 {
 
 /// A finite, positive wheel load: anything else means the wheel is off the ground (or the input
 /// is garbage) and transmits nothing.
-fn has_load(fz_n: f64) -> bool {
+pub(super) fn has_load(fz_n: f64) -> bool {
     fz_n.is_finite() && fz_n > 0.0
 }
 
-fn sign(x: f64) -> f64 {
+pub(super) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -331,7 +331,7 @@ fn lateral_curve(
 }
 
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the combined-slip weighting kernel.
-fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
+pub(super) fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
     (c * kernel_argument(b * x, e).atan()).cos()
 }
 
@@ -340,7 +340,7 @@ fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
 /// and `bx - 0` is `bx`: skipping it and its arctangent gives the same number bit for bit (a
 /// zero's sign may differ, and the kernel's cosine is even). A non-finite `bx` keeps the full
 /// form, whose `0 * inf` is the NaN it always was.
-fn kernel_argument(bx: f64, e: f64) -> f64 {
+pub(super) fn kernel_argument(bx: f64, e: f64) -> f64 {
     if e == 0.0 && bx.is_finite() {
         bx
     } else {
@@ -366,7 +366,7 @@ fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
 
 /// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
 /// with nonsensical coefficients) leaves the kernel unnormalised rather than dividing by zero.
-fn normalised(kernel: f64, at_zero: f64) -> f64 {
+pub(super) fn normalised(kernel: f64, at_zero: f64) -> f64 {
     if at_zero.abs() > TINY {
         kernel / at_zero
     } else {
@@ -375,7 +375,7 @@ fn normalised(kernel: f64, at_zero: f64) -> f64 {
 }
 
 /// The shift scale of [`combined_forces_scaled`] clamped to 0..=1 (1 when not finite).
-fn clamped_shift_scale(shift_scale: f64) -> f64 {
+pub(super) fn clamped_shift_scale(shift_scale: f64) -> f64 {
     if shift_scale.is_finite() {
         shift_scale.clamp(0.0, 1.0)
     } else {

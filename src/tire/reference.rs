@@ -1,110 +1,25 @@
 //! A frozen copy of the tyre contact as it was at commit c4ba6df (before the per-wheel work was
 //! shared and hoisted), kept only for the tests: the optimised path of [`super::contact`] must
 //! give these numbers bit for bit. The code is the original, moved here unchanged but for
-//! visibility, the items nothing calls, and the contact API written as free functions.
+//! visibility, the items nothing calls, and the contact API written as free functions; the
+//! primitives the optimisation did not touch (the curve, the kernels, the small guards, the
+//! slip step's types) are the live ones, imported.
 
 use super::coefficients::MfCoefficients;
 use super::contact::{ContactForces, ContactInput};
 use super::magic_formula::MfForces;
-use super::slip::{
-    DAMPING_TIME_X_S, DAMPING_TIME_Y_S, DEFAULT_VXLOW_MPS, MIN_RELAXATION_LENGTH_M, TireState,
+// The pieces the optimisation left as they were are shared with the live code rather than
+// copied: both paths evaluating them alike is what the comparison assumes anyway, and what it
+// checks is how the live path hoists and shares the work around them.
+use super::magic_formula::{
+    Curve, TINY, clamped_shift_scale, cos_atan, has_load, kernel_argument, nonzero, normalised,
+    sign, weighting_kernel,
 };
-
-/// Smallest magnitude used for a denominator, so degenerate coefficients (zero friction, zero
-/// load) give finite forces instead of NaN.
-const TINY: f64 = 1e-12;
-
-/// The shape of one pure-slip Magic Formula curve, `y = D sin(C atan(B x - E (B x - atan(B x)))) + SV`
-/// with `x = slip + SH`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Curve {
-    b: f64,
-    c: f64,
-    d: f64,
-    e: f64,
-    sh: f64,
-    sv: f64,
-}
-
-impl Curve {
-    fn eval(&self, slip: f64) -> f64 {
-        let x = slip + self.sh;
-        let bx = self.b * x;
-        self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
-    }
-
-    /// `(self.eval(slip), dy/dslip)`, the value the same bit for bit (the same sine of the same
-    /// angle), the slope from the same two arctangents: with `u = B x - E (B x - atan(B x))`,
-    /// `dy/dx = D C cos(C atan u) / (1 + u^2) * B (1 - E + E / (1 + (B x)^2))`, E held at its
-    /// value on this side of `x = 0` (where PEX4 may make it jump).
-    fn eval_with_slope(&self, slip: f64) -> (f64, f64) {
-        let x = slip + self.sh;
-        let bx = self.b * x;
-        let u = bx - self.e * (bx - bx.atan());
-        let angle = self.c * u.atan();
-        let du_dx = self.b * (1.0 - self.e + self.e / (1.0 + bx * bx));
-        (
-            self.d * angle.sin() + self.sv,
-            self.d * self.c * angle.cos() / (1.0 + u * u) * du_dx,
-        )
-    }
-}
-
-/// `cos(atan x)` as `1 / sqrt(1 + x^2)`: the same function (cos(atan x) = 1 / sqrt(1 + x^2) for
-/// every real x), one square root instead of an arctangent and a cosine. It may differ from the
-/// two-call form in the last bit; no libm call is approximated.
-fn cos_atan(x: f64) -> f64 {
-    1.0 / (1.0 + x * x).sqrt()
-}
-
-/// `sin(2 atan x)` as `2 x / (1 + x^2)`: the same function (the double-angle formula with
-/// tan(atan x) = x), no transcendental call. It may differ from the two-call form in the last
-/// bit. An infinite `x` is sin(+-pi), a zero (the quotient would be inf / inf).
-pub(super) fn sin_2atan(x: f64) -> f64 {
-    if x.is_infinite() {
-        0.0
-    } else {
-        2.0 * x / (1.0 + x * x)
-    }
-}
-
-/// Normalised load change dfz = (Fz - Fz0') / Fz0' with Fz0' = FNOMIN * LFZO (4.E1, 4.E2a).
-pub(super) fn load_change(c: &MfCoefficients, fz_n: f64) -> f64 {
-    let fz0 = nominal_load_n(c);
-    (fz_n - fz0) / fz0
-}
-
-/// The scaled nominal load Fz0' = FNOMIN * LFZO, kept away from zero.
-pub(super) fn nominal_load_n(c: &MfCoefficients) -> f64 {
-    nonzero(c.fnomin_n * c.lfzo)
-}
-
-/// `x` with its magnitude raised to at least [`TINY`], keeping the sign (zero counts as positive).
-fn nonzero(x: f64) -> f64 {
-    if x.abs() >= TINY {
-        x
-    } else if x < 0.0 {
-        -TINY
-    } else {
-        TINY
-    }
-}
-
-/// A finite, positive wheel load: anything else means the wheel is off the ground (or the input
-/// is garbage) and transmits nothing.
-fn has_load(fz_n: f64) -> bool {
-    fz_n.is_finite() && fz_n > 0.0
-}
-
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
+pub(super) use super::magic_formula::{load_change, nominal_load_n, sin_2atan};
+use super::slip::{
+    DAMPING_TIME_X_S, DAMPING_TIME_Y_S, SlipKinematics, SlipStep, TireState, floor_length,
+};
+pub(super) use super::slip::{low_speed_threshold_mps, low_speed_weight};
 
 /// Pure longitudinal slip curve, (4.E9)-(4.E18). `shift_scale` multiplies SHx and SVx
 /// (1 for the plain Magic Formula; see [`combined_forces_scaled`]).
@@ -213,24 +128,6 @@ fn lateral_curve(
     )
 }
 
-/// `cos(C atan(B x - E (B x - atan(B x))))`, the combined-slip weighting kernel.
-fn weighting_kernel(b: f64, c: f64, e: f64, x: f64) -> f64 {
-    (c * kernel_argument(b * x, e).atan()).cos()
-}
-
-/// `B x - E (B x - atan(B x))` from `bx = B x`. With `E = 0` (REX1 = REX2 = 0 or REY1 = REY2 =
-/// 0: the default set and Pacejka's 205/60R15 file) the curvature term is `0 * finite`, a zero,
-/// and `bx - 0` is `bx`: skipping it and its arctangent gives the same number bit for bit (a
-/// zero's sign may differ, and the kernel's cosine is even). A non-finite `bx` keeps the full
-/// form, whose `0 * inf` is the NaN it always was.
-fn kernel_argument(bx: f64, e: f64) -> f64 {
-    if e == 0.0 && bx.is_finite() {
-        bx
-    } else {
-        bx - e * (bx - bx.atan())
-    }
-}
-
 /// `(weighting_kernel(b, c, e, x), d/db of it)`, the value the same bit for bit: with `v = B x -
 /// E (B x - atan(B x))`, `d/db = -C sin(C atan v) / (1 + v^2) * x (1 - E + E / (1 + (B x)^2))`.
 fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
@@ -239,25 +136,6 @@ fn weighting_kernel_with_db(b: f64, c: f64, e: f64, x: f64) -> (f64, f64) {
     let angle = c * v.atan();
     let dv_db = x * (1.0 - e + e / (1.0 + bx * bx));
     (angle.cos(), -c * angle.sin() / (1.0 + v * v) * dv_db)
-}
-
-/// Divides a weighting kernel by its value at zero slip; a vanishing normaliser (only possible
-/// with nonsensical coefficients) leaves the kernel unnormalised rather than dividing by zero.
-fn normalised(kernel: f64, at_zero: f64) -> f64 {
-    if at_zero.abs() > TINY {
-        kernel / at_zero
-    } else {
-        kernel
-    }
-}
-
-/// The shift scale of [`combined_forces_scaled`] clamped to 0..=1 (1 when not finite).
-fn clamped_shift_scale(shift_scale: f64) -> f64 {
-    if shift_scale.is_finite() {
-        shift_scale.clamp(0.0, 1.0)
-    } else {
-        1.0
-    }
 }
 
 /// The combined-slip formula at a fixed load, slip angle, camber and shift scale, with
@@ -495,62 +373,6 @@ pub(super) fn relaxation_lengths_cambered_m(
         0.0
     };
     (floor_length(sigma_kappa), floor_length(sigma_alpha))
-}
-
-fn floor_length(sigma_m: f64) -> f64 {
-    if sigma_m.is_finite() {
-        sigma_m.abs().max(MIN_RELAXATION_LENGTH_M)
-    } else {
-        MIN_RELAXATION_LENGTH_M
-    }
-}
-
-/// The speed below which the low-speed additions act, m/s: the coefficients' `VXLOW` when it is
-/// a positive finite number, else [`DEFAULT_VXLOW_MPS`].
-pub(super) fn low_speed_threshold_mps(c: &MfCoefficients) -> f64 {
-    c.vxlow_mps
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .unwrap_or(DEFAULT_VXLOW_MPS)
-}
-
-/// Low-speed weight: 1 at standstill, 0 from `vxlow_mps` up, smooth (cosine) in between.
-pub(super) fn low_speed_weight(vx_mps: f64, vxlow_mps: f64) -> f64 {
-    let speed = vx_mps.abs();
-    if speed >= vxlow_mps || !speed.is_finite() {
-        0.0
-    } else {
-        0.5 * (1.0 + (std::f64::consts::PI * speed / vxlow_mps).cos())
-    }
-}
-
-/// Kinematic inputs of one slip step (contact-point velocity in the wheel frame).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct SlipKinematics {
-    /// Contact-point velocity along the wheel heading, m/s.
-    pub vx_mps: f64,
-    /// Contact-point velocity to the wheel's left, m/s.
-    pub vy_mps: f64,
-    /// Wheel spin, rad/s, positive when rolling forward.
-    pub omega_radps: f64,
-    /// Effective rolling radius Re, m.
-    pub effective_radius_m: f64,
-    /// Camber (inclination) angle, rad, ISO (see `ContactInput::camber_rad`).
-    pub camber_rad: f64,
-}
-
-/// Result of one backward-Euler step of the deflections.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct SlipStep {
-    /// Deflections after the step.
-    pub next: TireState,
-    /// Practical slip ratio fed to the Magic Formula (with the low-speed damping term).
-    pub kappa: f64,
-    /// Practical slip angle fed to the Magic Formula (ISO sign, with the damping term), rad.
-    pub alpha_rad: f64,
-    /// d kappa / d omega of this step at fixed old state, per rad/s.
-    pub dkappa_domega: f64,
-    /// Scale for the Magic Formula shifts, `1 - w`.
-    pub shift_scale: f64,
 }
 
 /// Deflection after one backward-Euler step of `du/dt = -slip_velocity - speed u / sigma`, the

@@ -160,7 +160,7 @@ fn relaxation_lengths_at(c: &MfCoefficients, load: &LoadPoint, gamma: f64) -> (f
     (floor_length(sigma_kappa), floor_length(sigma_alpha))
 }
 
-fn floor_length(sigma_m: f64) -> f64 {
+pub(super) fn floor_length(sigma_m: f64) -> f64 {
     if sigma_m.is_finite() {
         sigma_m.abs().max(MIN_RELAXATION_LENGTH_M)
     } else {
