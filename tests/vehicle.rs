@@ -422,3 +422,125 @@ fn the_wheels_lean_with_the_body_by_their_roll_camber_and_the_front_lean_adds_un
         v.front.roll_camber
     );
 }
+
+/// One tick of a car's body as rapier left it: its pose and velocity (as bits) and whether its
+/// shell collider was off for the step.
+type BodyTick = ([u32; 13], bool);
+
+#[derive(bevy::prelude::Resource, Default)]
+struct BodyTrace(Vec<BodyTick>);
+
+/// Turns the car over at its 100th tick: on its roof, 1.2 m up (the shell's roof 0.45 m above
+/// the pad), falling, sliding and spinning, so it comes down on its roof.
+fn turn_over_at_tick_100(
+    mut tick: bevy::prelude::Local<u32>,
+    mut car: bevy::prelude::Query<
+        (
+            &mut bevy::prelude::Transform,
+            &mut bevy::prelude::GlobalTransform,
+            &mut bevy_rapier3d::prelude::Velocity,
+        ),
+        bevy::prelude::With<tvdsim::vehicle::Car>,
+    >,
+) {
+    use bevy::prelude::*;
+    *tick += 1;
+    if *tick != 100 {
+        return;
+    }
+    for (mut tf, mut global, mut vel) in &mut car {
+        tf.translation.y = 1.2;
+        tf.rotation = Quat::from_rotation_x(std::f32::consts::PI) * Quat::from_rotation_y(0.3);
+        // Rapier takes a moved body from its `GlobalTransform`, which Bevy propagates from the
+        // `Transform` of a body with children only after the fixed ticks.
+        *global = GlobalTransform::from(*tf);
+        vel.linear = Vec3::new(10.0, -2.0, 1.0);
+        vel.angular = Vec3::new(0.4, 0.6, -0.2);
+    }
+}
+
+fn trace_body(
+    mut trace: bevy::prelude::ResMut<BodyTrace>,
+    car: bevy::prelude::Query<
+        (&bevy::prelude::Transform, &bevy_rapier3d::prelude::Velocity),
+        bevy::prelude::With<tvdsim::vehicle::Car>,
+    >,
+    shell: bevy::prelude::Query<
+        bevy::prelude::Has<bevy_rapier3d::prelude::ColliderDisabled>,
+        bevy::prelude::With<tvdsim::vehicle::BodyShell>,
+    >,
+) {
+    for ((tf, vel), off) in car.iter().zip(&shell) {
+        let t = tf.translation.to_array();
+        let r = tf.rotation.to_array();
+        let (l, a) = (vel.linear.to_array(), vel.angular.to_array());
+        let all = [
+            t[0], t[1], t[2], r[0], r[1], r[2], r[3], l[0], l[1], l[2], a[0], a[1], a[2],
+        ];
+        trace.0.push((all.map(f32::to_bits), off));
+    }
+}
+
+/// The car turned over onto its roof, with the shell gated (`vehicle::gate_body_shells`) or kept
+/// on throughout: its body's trace, tick by tick.
+fn turned_over_run(keep_shell_on: bool) -> Vec<BodyTick> {
+    use bevy::prelude::*;
+    use tvdsim::sim::SimSystems;
+    let mut s = scene(DrivelineKind::OpenDiff);
+    s.duration_s = 4.0;
+    let (_, mut app) = tvdsim::analysis::run_scene_with(
+        &s,
+        |_| {},
+        |app| {
+            if keep_shell_on {
+                app.insert_resource(tvdsim::vehicle::KeepBodyShellsOn);
+            }
+            app.init_resource::<BodyTrace>()
+                .add_systems(
+                    FixedUpdate,
+                    turn_over_at_tick_100.in_set(SimSystems::Command),
+                )
+                .add_systems(FixedUpdate, trace_body.in_set(SimSystems::Sampled));
+        },
+    )
+    .expect("scene runs");
+    std::mem::take(&mut app.world_mut().resource_mut::<BodyTrace>().0)
+}
+
+#[test]
+fn the_gated_body_shell_gives_the_always_on_shells_run_bit_for_bit() {
+    let gated = turned_over_run(false);
+    let always_on = turned_over_run(true);
+    assert!(gated.len() > 300, "{} ticks", gated.len());
+    assert_eq!(gated.len(), always_on.len());
+    for (k, (g, a)) in gated.iter().zip(&always_on).enumerate() {
+        assert_eq!(g.0, a.0, "tick {k}: the body differs");
+    }
+    // The gate did its work: off in driving, until the car was turned over (its CG thrown from
+    // 0.55 to 1.2 m up), and on for the landing.
+    let y_m = |t: &BodyTick| f32::from_bits(t.0[1]);
+    let turned = gated
+        .iter()
+        .position(|t| y_m(t) > 1.0)
+        .expect("turned over");
+    assert!(turned > 50, "turned over at tick {turned}");
+    assert!(
+        gated[..turned].iter().all(|t| t.1),
+        "the shell is off in driving"
+    );
+    assert!(gated[turned..].iter().any(|t| !t.1), "the shell came on");
+    assert!(always_on.iter().all(|t| !t.1));
+    // And the shell carried the car: it came to rest on its roof, the CG 0.2 + 0.55 m up.
+    let vy_mps = |t: &BodyTick| f32::from_bits(t.0[8]);
+    let last = gated.last().unwrap();
+    assert!((y_m(last) - 0.75).abs() < 0.02, "CG {} m up", y_m(last));
+    assert!(
+        vy_mps(last).abs() < 0.05,
+        "vertical speed {} m/s",
+        vy_mps(last)
+    );
+    assert!(
+        gated[turned..].iter().all(|t| y_m(t) > 0.7),
+        "the body went into the pad"
+    );
+}

@@ -145,6 +145,7 @@ pub(super) fn physics_tick(
                 vehicle::suspension_rays,
                 vehicle::tires_and_driveline,
                 vehicle::apply_body_forces,
+                vehicle::gate_body_shells,
             )
                 .chain()
                 .in_set(SimSystems::Vehicle),

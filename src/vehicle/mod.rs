@@ -4,9 +4,11 @@
 //! The pure models (no Bevy) are the parameters, geometry, steering, suspension, aero and speed
 //! controller; [`Car`] holds the per-car state as a component, [`DriveCommand`] is its input for a
 //! tick, and the physics-tick systems ([`suspension_rays`], [`tires_and_driveline`],
-//! [`apply_body_forces`]) are what the simulation plugin schedules, in that order.
+//! [`apply_body_forces`], [`gate_body_shells`]) are what the simulation plugin schedules, in that
+//! order.
 
 mod aero;
+mod body_shell;
 mod car;
 mod command;
 mod controller;
@@ -21,6 +23,7 @@ mod suspension;
 mod systems;
 mod yaw_control;
 
+pub use body_shell::{BodyShell, KeepBodyShellsOn, SHELL_GATE_MARGIN_M, gate_body_shells};
 pub use car::{Car, Contact, Wheel, bevy_to_iso, iso_to_bevy};
 pub use command::{CarCommand, DriveCommand};
 pub use driver::{PathPoint, PurePursuit, TargetPath};

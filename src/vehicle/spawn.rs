@@ -3,6 +3,7 @@
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
+use super::body_shell::BodyShell;
 use super::car::Car;
 
 /// The pad: an infinite plane (rapier half-space), so even the paper's 1.6 km brake-only circles
@@ -68,12 +69,26 @@ pub fn spawn_car(commands: &mut Commands, car: Car) -> Entity {
         ))
         .with_children(|body| {
             body.spawn((
+                BodyShell,
                 Collider::cuboid(
                     BODY_HALF_EXTENTS.x,
                     BODY_HALF_EXTENTS.y,
                     BODY_HALF_EXTENTS.z,
                 ),
-                ColliderMassProperties::Density(0.0),
+                // No mass of its own (the body's is all in `AdditionalMassProperties`), and its
+                // centre of mass put at the body's: rapier adds a collider's mass properties to
+                // the body's unless they are exactly zero, centre of mass included, and the sum
+                // of two goes through an eigen-decomposition of the inertia whose rounding tilts
+                // the principal axes (a straight run drifted 8e-9 m sideways, left and right
+                // turns differed in the sixth digit). At the body's centre they are zero, so
+                // the body's mass properties are its own, exactly, with the shell on or off
+                // (`body_shell`).
+                ColliderMassProperties::MassProperties(MassProperties {
+                    local_center_of_mass: -BODY_CENTRE_FROM_CG,
+                    mass: 0.0,
+                    principal_inertia: Vec3::ZERO,
+                    principal_inertia_local_frame: Quat::IDENTITY,
+                }),
                 // Cars meet only the pad, never each other: many scenes can run as many cars on
                 // one pad (a batch), each as if alone.
                 CollisionGroups::new(CAR_GROUP, PAD_GROUP),
