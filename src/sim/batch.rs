@@ -31,11 +31,15 @@ use super::telemetry::{RunState, Telemetry, sample_tick};
 use crate::scene::Scene;
 use crate::vehicle::{Car, CarCommand, CarSurface, spawn_car};
 
-/// Cars in one batch for the callers that run many scenes (the sweep, the paper's studies): the
-/// real-time factor per car measured against N (benches/batch_realtime.rs) has levelled off by
-/// here, and rapier's broad phase, which meets every pair of cars (all start at the origin) before
-/// their collision groups part them, grows as N squared beyond it.
-pub const BATCH_CARS: usize = 16;
+/// Cars in one batch for the callers that run many scenes (the sweep, the paper's studies). Each
+/// car's cost is its own but for the app's per-tick cost (Bevy's schedule, rapier's pipeline),
+/// which the batch shares. Callgrind, instructions per car-tick of a 5 s sweep
+/// (`benches/profiles/cg/`): 36.1 k at 16 cars, 34.6 k at 32, 33.8 k at 64. Before the body
+/// shells were gated (`vehicle::gate_body_shells`) rapier's broad phase met every pair of cars
+/// (all start at the origin) and grew as N squared, which had stopped the gain at 16; now it
+/// does not. 32 takes most of what is left, at half the memory a batch's telemetry holds at 64
+/// (every car keeps its history until the batch ends).
+pub const BATCH_CARS: usize = 32;
 
 /// One car's run in a batch: what the single-car app keeps in its resources.
 #[derive(Component)]
