@@ -176,6 +176,18 @@ fn axes_on_ground(heading: DVec3, normal: DVec3) -> (DVec3, DVec3) {
 
 use bevy::math::DQuat;
 
+/// `angle_rad % TAU` (Rust's `%` on floats is C's `fmod`: exact, with the sign of the angle),
+/// without the call when the angle is already within a turn, where `fmod` returns the angle
+/// itself: a wheel turns far less than a turn a tick, so the call runs once a turn, not every
+/// tick (it was 0.2 k instructions per car-tick).
+fn within_a_turn_rad(angle_rad: f64) -> f64 {
+    if angle_rad.abs() < std::f64::consts::TAU {
+        angle_rad
+    } else {
+        angle_rad % std::f64::consts::TAU
+    }
+}
+
 /// +1 for the left corners (fl, rl), -1 for the right ones.
 fn corner_side(k: usize) -> f64 {
     if k.is_multiple_of(2) { 1.0 } else { -1.0 }
@@ -322,7 +334,7 @@ pub fn tires_and_driveline_step(
     for (k, prepared) in prepared.iter().enumerate() {
         let omega = car.wheel_speed_radps(k);
         let wheel = &mut car.wheels[k];
-        wheel.spin_angle_rad = (wheel.spin_angle_rad + omega * dt) % std::f64::consts::TAU;
+        wheel.spin_angle_rad = within_a_turn_rad(wheel.spin_angle_rad + omega * dt);
         match prepared {
             Some((input, contact)) => {
                 let f = contact.commit(omega, &mut wheel.tire_state);
@@ -422,6 +434,40 @@ pub fn apply_body_forces(mut cars: Query<(&mut Car, &Transform, &Velocity, &mut 
         } else {
             car.non_finite_force = true;
             *ext = ExternalForce::default();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::within_a_turn_rad;
+
+    #[test]
+    fn an_angle_within_a_turn_is_the_remainder_of_a_turn_bit_for_bit() {
+        use std::f64::consts::TAU;
+        let edges = [
+            0.0,
+            -0.0,
+            TAU,
+            -TAU,
+            TAU.next_down(),
+            -TAU.next_down(),
+            TAU.next_up(),
+            2.0 * TAU,
+            1e300,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        // a wheel's angle over a long run, forward and backward, in small and large steps
+        let walk = (0..20_000).map(|i| (f64::from(i) - 10_000.0) * 0.0137 * f64::from(i % 7));
+        for x in edges.into_iter().chain(walk) {
+            let (ours, fmod) = (within_a_turn_rad(x), x % TAU);
+            assert!(
+                ours.to_bits() == fmod.to_bits() || (ours.is_nan() && fmod.is_nan()),
+                "{x}: {ours} against {fmod}"
+            );
         }
     }
 }
