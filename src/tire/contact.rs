@@ -141,53 +141,22 @@ impl TireModel {
     /// commits it at the new one; both through one `PreparedContact` give [`Self::predict`] and
     /// [`Self::commit`] bit for bit (those two are this), at about half the work of both.
     pub fn prepare(&self, state: &TireState, input: &ContactInput, dt_s: f64) -> PreparedContact {
-        let finite = [
-            input.fz_n,
-            input.vx_mps,
-            input.vy_mps,
-            input.effective_radius_m,
-            input.camber_rad,
-            input.friction_scale,
-        ]
-        .iter()
-        .chain([state.deflection_x_m, state.deflection_y_m].iter())
-        .all(|x| x.is_finite());
-        let kind = if !finite {
-            Prepared::Keep
-        } else if input.fz_n <= 0.0 {
-            Prepared::Reset
-        } else if input.friction_scale <= 0.0 {
-            // no friction at all is not a road; the force it would give is none
-            Prepared::Keep
-        } else {
-            Prepared::Ready
-        };
+        let kind = prepared_kind(state, input);
         if kind != Prepared::Ready {
             return PreparedContact {
                 old: *state,
                 kind,
-                slip: SpinFree::default(),
-                mf: AtSlipAngle::default(),
+                ..PreparedContact::default()
             };
         }
         let c = &self.coefficients;
-        // The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for a
-        // change of surface); the two products are carried to where they are read instead of a
-        // scaled copy of the whole set. The load point is shared by the relaxation lengths and
-        // the Magic Formula (the load is finite and positive here, the camber finite).
-        let road = RoadFriction::of(c, input.friction_scale);
-        let load = LoadPoint::new(c, input.fz_n);
-        let kinematics = SlipKinematics {
-            vx_mps: input.vx_mps,
-            vy_mps: input.vy_mps,
-            omega_radps: f64::NAN, // not read by `SpinFree`
-            effective_radius_m: input.effective_radius_m,
-            camber_rad: input.camber_rad,
-        };
+        let (road, load, kinematics) = road_load_and_kinematics(c, input);
         let slip = SpinFree::at_load(c, state, &load, road, &kinematics, dt_s);
         // One flat struct built in one expression from inlined constructors, so its few hundred
         // bytes are written where the caller keeps them: an enum holding them was built on the
-        // stack and copied twice (two memcpy calls of 312 bytes per wheel and tick).
+        // stack and copied twice (two memcpy calls of 312 bytes per wheel and tick). (Written
+        // field by field instead, as `prepare_into` does, the returned one is cleared first
+        // and costs more.)
         PreparedContact {
             old: *state,
             kind,
@@ -202,6 +171,42 @@ impl TireModel {
             ),
             slip,
         }
+    }
+
+    /// [`Self::prepare`] written into `prepared` (whatever it held): the same contact bit for
+    /// bit. A caller that keeps one `PreparedContact` per wheel saves the copy of a returned
+    /// one (a memcpy of its few hundred bytes per wheel and tick), and each part is stored
+    /// where it is kept as soon as it is known: built whole and stored at the end, every
+    /// number worked out before the Magic Formula's libm calls is saved on the stack across
+    /// them and copied over afterwards (a load and a store per field and wheel).
+    pub fn prepare_into(
+        &self,
+        state: &TireState,
+        input: &ContactInput,
+        dt_s: f64,
+        prepared: &mut PreparedContact,
+    ) {
+        let kind = prepared_kind(state, input);
+        prepared.old = *state;
+        prepared.kind = kind;
+        if kind != Prepared::Ready {
+            prepared.slip = SpinFree::default();
+            prepared.mf = AtSlipAngle::default();
+            return;
+        }
+        let c = &self.coefficients;
+        let (road, load, kinematics) = road_load_and_kinematics(c, input);
+        prepared.slip = SpinFree::at_load(c, state, &load, road, &kinematics, dt_s);
+        let (alpha_rad, shift_scale) = (prepared.slip.alpha_rad(), prepared.slip.shift_scale());
+        prepared.mf.set_at(
+            c,
+            &load,
+            true,
+            road,
+            alpha_rad,
+            input.camber_rad,
+            shift_scale,
+        );
     }
 
     /// Combined-slip steady-state Magic Formula forces `(fx_n, fy_n)` at zero camber, in the
@@ -230,6 +235,57 @@ impl TireModel {
     }
 }
 
+/// What a contact does with these inputs (see [`TireModel::prepare`]).
+#[inline(always)]
+fn prepared_kind(state: &TireState, input: &ContactInput) -> Prepared {
+    // `x - x` is +0 for every finite x and NaN for an infinity or a NaN, and a sum with a NaN
+    // in it is NaN: the sum is zero exactly when all eight are finite. One comparison instead
+    // of eight classifications (about 25 instructions less per wheel and tick).
+    let finite = (input.fz_n - input.fz_n)
+        + (input.vx_mps - input.vx_mps)
+        + (input.vy_mps - input.vy_mps)
+        + (input.effective_radius_m - input.effective_radius_m)
+        + (input.camber_rad - input.camber_rad)
+        + (input.friction_scale - input.friction_scale)
+        + (state.deflection_x_m - state.deflection_x_m)
+        + (state.deflection_y_m - state.deflection_y_m)
+        == 0.0;
+    if !finite {
+        Prepared::Keep
+    } else if input.fz_n <= 0.0 {
+        Prepared::Reset
+    } else if input.friction_scale <= 0.0 {
+        // no friction at all is not a road; the force it would give is none
+        Prepared::Keep
+    } else {
+        Prepared::Ready
+    }
+}
+
+/// The road's friction factors, the load point and the slip step's kinematics of a usable
+/// input. The road's friction scale multiplies LMUX and LMUY (MF-Tyre's scaling factors for a
+/// change of surface); the two products are carried to where they are read instead of a
+/// scaled copy of the whole set. The load point is shared by the relaxation lengths and the
+/// Magic Formula (the load is finite and positive here, the camber finite).
+#[inline(always)]
+fn road_load_and_kinematics(
+    c: &MfCoefficients,
+    input: &ContactInput,
+) -> (RoadFriction, LoadPoint, SlipKinematics) {
+    let kinematics = SlipKinematics {
+        vx_mps: input.vx_mps,
+        vy_mps: input.vy_mps,
+        omega_radps: f64::NAN, // not read by `SpinFree`
+        effective_radius_m: input.effective_radius_m,
+        camber_rad: input.camber_rad,
+    };
+    (
+        RoadFriction::of(c, input.friction_scale),
+        LoadPoint::new(c, input.fz_n),
+        kinematics,
+    )
+}
+
 /// The spin-free part of one wheel's step (see [`TireModel::prepare`]), a tick's state: it
 /// holds the state it was made from, so [`Self::commit`] writes what `TireModel::commit` would.
 #[derive(Debug, Clone, PartialEq)]
@@ -240,6 +296,19 @@ pub struct PreparedContact {
     slip: SpinFree,
     /// The Magic Formula's kappa-free part; read only when `kind` is `Ready` (else a default).
     mf: AtSlipAngle,
+}
+
+impl Default for PreparedContact {
+    /// A contact that transmits nothing and keeps a default state, for callers that prepare
+    /// into a kept one ([`TireModel::prepare_into`]).
+    fn default() -> Self {
+        Self {
+            old: TireState::default(),
+            kind: Prepared::Keep,
+            slip: SpinFree::default(),
+            mf: AtSlipAngle::default(),
+        }
+    }
 }
 
 /// What a prepared wheel does.
@@ -938,8 +1007,8 @@ mod tests {
         [s.deflection_x_m, s.deflection_y_m].map(f64::to_bits)
     }
 
-    /// The tick's path (one `prepare`, `predict_longitudinal` and `predict` at the old spin,
-    /// `commit` at the new one) and `TireModel::predict` / `commit` give the numbers of the
+    /// The tick's path (one `prepare`, or `prepare_into` a contact prepared before, then
+    /// `predict_longitudinal` and `predict` at the old spin, `commit` at the new one) and `TireModel::predict` / `commit` give the numbers of the
     /// contact as it was at c4ba6df (`super::super::reference`, a frozen copy of that code) bit
     /// for bit, over loads (none, below the relaxation floor, light to heavy), speeds (reversing,
     /// standstill, below VXLOW, rolling), slip angles, slip ratios on both sides of the peaks,
@@ -950,6 +1019,7 @@ mod tests {
     fn the_tick_path_is_the_plain_contact_bit_for_bit() {
         use super::super::reference;
         let mut compared = 0;
+        let mut kept = PreparedContact::default();
         for (name, c) in coefficient_sets() {
             let m = TireModel::new(c.clone());
             let fnomin = c.fnomin_n;
@@ -983,21 +1053,34 @@ mod tests {
                                     let (_, _, want_c, want_s) =
                                         reference::contact(&c, &state, &inp, dt, omega_new);
                                     let prepared = m.prepare(&state, &inp, dt);
-                                    let l = prepared.predict_longitudinal(omega);
-                                    assert_eq!(
-                                        [l.0.to_bits(), l.1.to_bits()],
-                                        [want_l.0.to_bits(), want_l.1.to_bits()],
-                                        "predict_longitudinal at {at}"
-                                    );
-                                    assert_eq!(
-                                        force_bits(&prepared.predict(omega)),
-                                        force_bits(&want_p),
-                                        "predict at {at}"
-                                    );
-                                    let mut s = state;
-                                    let f = prepared.commit(omega_new, &mut s);
-                                    assert_eq!(force_bits(&f), force_bits(&want_c), "commit {at}");
-                                    assert_eq!(state_bits(&s), state_bits(&want_s), "state {at}");
+                                    // and into the one of the previous point: what it held
+                                    // must not matter
+                                    m.prepare_into(&state, &inp, dt, &mut kept);
+                                    for (how, p) in [("prepare", &prepared), ("into", &kept)] {
+                                        let l = p.predict_longitudinal(omega);
+                                        assert_eq!(
+                                            [l.0.to_bits(), l.1.to_bits()],
+                                            [want_l.0.to_bits(), want_l.1.to_bits()],
+                                            "{how}: predict_longitudinal at {at}"
+                                        );
+                                        assert_eq!(
+                                            force_bits(&p.predict(omega)),
+                                            force_bits(&want_p),
+                                            "{how}: predict at {at}"
+                                        );
+                                        let mut s = state;
+                                        let f = p.commit(omega_new, &mut s);
+                                        assert_eq!(
+                                            force_bits(&f),
+                                            force_bits(&want_c),
+                                            "{how}: commit {at}"
+                                        );
+                                        assert_eq!(
+                                            state_bits(&s),
+                                            state_bits(&want_s),
+                                            "{how}: state {at}"
+                                        );
+                                    }
                                     // the model's own one-call forms
                                     assert_eq!(
                                         force_bits(&m.predict(&state, &inp, dt)),

@@ -448,7 +448,6 @@ impl AtSlipAngle {
     /// [`Self::new`] at a load point worked out already (`has_load`: the load is finite and
     /// positive) on a road of these friction factors: the tick's own path, which shares the
     /// load point with the relaxation lengths and the friction factors with the slip caps.
-    /// Inlined into its callers so that its few hundred bytes are written where they are kept.
     #[inline(always)]
     pub(crate) fn at(
         c: &MfCoefficients,
@@ -459,46 +458,60 @@ impl AtSlipAngle {
         gamma_rad: f64,
         shift_scale: f64,
     ) -> Self {
-        let usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
+        let mut s = Self::default();
+        s.set_at(c, load, has_load, road, alpha_rad, gamma_rad, shift_scale);
+        s
+    }
+
+    /// `*self = Self::at(..)`, each field written as soon as it is known: inlined into the
+    /// prepared contact, the numbers worked out before a libm call are stored where they are
+    /// kept instead of on the stack across the call and copied over at the end.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn set_at(
+        &mut self,
+        c: &MfCoefficients,
+        load: &LoadPoint,
+        has_load: bool,
+        road: RoadFriction,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) {
         let (fz_n, dfz) = (load.fz_n, load.dfz);
+        self.usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
+        self.fz_n = fz_n;
         let shift_scale = clamped_shift_scale(shift_scale);
-        let fx_shape = LongitudinalShape::new(c, load, road.lmux, gamma_rad, shift_scale);
+        self.fx_shape = LongitudinalShape::new(c, load, road.lmux, gamma_rad, shift_scale);
         let shxa = c.rhx1; // (4.E57)
-        let (fy_curve, ky) = lateral_curve(c, load, road.lmuy, alpha_rad, gamma_rad, shift_scale);
-        let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
-        let mu_y = fy_curve.d / fz_n;
+        self.rbx1 = c.rbx1;
+        self.rbx2 = c.rbx2;
+        self.lxal = c.lxal;
+        self.shxa = shxa;
+        self.alpha_s = alpha_rad + shxa; // (4.E53)
+        self.cxa = c.rcx1; // (4.E55)
+        self.exa = (c.rex1 + c.rex2 * dfz).min(1.0); // (4.E56)
+        self.rvy5 = c.rvy5;
+        self.rvy6 = c.rvy6;
+        self.lvyka = c.lvyka;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
         let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
         let cyk = c.rcy1; // (4.E63)
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
-        let dvyk = mu_y
+        self.shyk = shyk;
+        self.byk = byk;
+        self.cyk = cyk;
+        self.eyk = eyk;
+        let (fy_curve, ky) = lateral_curve(c, load, road.lmuy, alpha_rad, gamma_rad, shift_scale);
+        self.ky_n_per_rad = ky;
+        let mu_y = fy_curve.d / fz_n;
+        self.mu_y = mu_y;
+        self.dvyk_n = mu_y
             * fz_n
             * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
             * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
-        Self {
-            usable,
-            fz_n,
-            fx_shape,
-            rbx1: c.rbx1,
-            rbx2: c.rbx2,
-            lxal: c.lxal,
-            shxa,
-            alpha_s: alpha_rad + shxa,             // (4.E53)
-            cxa: c.rcx1,                           // (4.E55)
-            exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
-            ky_n_per_rad: ky,
-            fy0_n: fy0,
-            mu_y,
-            shyk,
-            byk,
-            cyk,
-            eyk,
-            gyk_at_zero: weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
-            dvyk_n: dvyk,
-            rvy5: c.rvy5,
-            rvy6: c.rvy6,
-            lvyka: c.lvyka,
-        }
+        self.fy0_n = fy_curve.eval(alpha_rad); // (4.E19)
+        self.gyk_at_zero = weighting_kernel(byk, cyk, eyk, shyk); // (4.E60)
     }
 
     /// Fx under combined slip at `kappa`, (4.E50)-(4.E57), and what [`Self::forces`] reports of
