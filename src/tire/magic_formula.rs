@@ -234,10 +234,13 @@ struct LongitudinalShape {
     b: f64,
     c: f64,
     d: f64,
-    /// Ex before its `(1 - PEX4 sgn(kappa_x))` factor, LEX and the cap at 1.
-    e_unsigned: f64,
-    pex4: f64,
-    lex: f64,
+    /// Ex (4.E14) where `kappa_x = kappa + SHx` is positive, negative and zero (or not a
+    /// number, which `sign` takes as zero): the only part of the curve that depends on kappa,
+    /// through `sgn(kappa_x)`, worked out for all three signs once per prepared contact
+    /// instead of at each of the tick's two slip ratios.
+    ex_positive: f64,
+    ex_negative: f64,
+    ex_zero: f64,
     sh: f64,
     sv: f64,
 }
@@ -260,23 +263,41 @@ impl LongitudinalShape {
         let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
         let bx = kx / nonzero(cx * dx); // (4.E16)
         let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * lmux * shift_scale; // (4.E18)
+        let e_unsigned = c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz;
+        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
+        let ex = |sign_kappa_x: f64| (e_unsigned * (1.0 - c.pex4 * sign_kappa_x) * c.lex).min(1.0);
+        let ex_zero = ex(0.0);
+        // With PEX4 = 0 (the default set) `1 - 0 * sgn` is 1 exactly for every sign (0 * -1 is
+        // -0, and 1 - -0 is 1), so the three are one number.
+        let (ex_positive, ex_negative) = if c.pex4 == 0.0 {
+            (ex_zero, ex_zero)
+        } else {
+            (ex(1.0), ex(-1.0))
+        };
         Self {
             b: bx,
             c: cx,
             d: dx,
-            e_unsigned: c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz,
-            pex4: c.pex4,
-            lex: c.lex,
+            ex_positive,
+            ex_negative,
+            ex_zero,
             sh,
             sv,
         }
     }
 
     /// The curve at slip `kappa` (which sets only the sign factor of Ex).
+    #[inline(always)]
     fn curve(&self, kappa: f64) -> Curve {
         let kappa_x = kappa + self.sh; // (4.E10)
-        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
-        let ex = (self.e_unsigned * (1.0 - self.pex4 * sign(kappa_x)) * self.lex).min(1.0);
+        // `sign(kappa_x)`'s three cases, NaN with zero
+        let ex = if kappa_x > 0.0 {
+            self.ex_positive
+        } else if kappa_x < 0.0 {
+            self.ex_negative
+        } else {
+            self.ex_zero
+        };
         Curve {
             b: self.b,
             c: self.c,
@@ -289,7 +310,9 @@ impl LongitudinalShape {
 }
 
 /// Pure lateral slip curve, (4.E19)-(4.E28), MF 5.2 camber terms. Returns the curve and the
-/// cornering stiffness Ky. `lmuy`: LMUY on this road ([`RoadFriction`]).
+/// cornering stiffness Ky. `lmuy`: LMUY on this road ([`RoadFriction`]). Inlined: called, its
+/// curve came back through memory and the prepared contact's part of it was copied over.
+#[inline(always)]
 fn lateral_curve(
     c: &MfCoefficients,
     load: &LoadPoint,
