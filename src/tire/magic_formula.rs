@@ -538,7 +538,9 @@ impl AtSlipAngle {
     }
 
     /// Fx under combined slip at `kappa`, (4.E50)-(4.E57), and what [`Self::forces`] reports of
-    /// it: the pure-slip curve, Fx0 and Gxa.
+    /// it: the pure-slip curve, Fx0 and Gxa. Inlined: called from the commit, its four results
+    /// came back through memory though the commit reads one.
+    #[inline(always)]
     fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
         let fx_curve = self.fx_shape.curve(kappa);
         let fx0 = fx_curve.eval(kappa); // (4.E9)
