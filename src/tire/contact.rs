@@ -241,6 +241,7 @@ fn prepared_kind(state: &TireState, input: &ContactInput) -> Prepared {
     // `x - x` is +0 for every finite x and NaN for an infinity or a NaN, and a sum with a NaN
     // in it is NaN: the sum is zero exactly when all eight are finite. One comparison instead
     // of eight classifications (about 25 instructions less per wheel and tick).
+    #[allow(clippy::eq_op)] // `x - x` is the point
     let finite = (input.fz_n - input.fz_n)
         + (input.vx_mps - input.vx_mps)
         + (input.vy_mps - input.vy_mps)
