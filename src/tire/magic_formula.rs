@@ -234,10 +234,13 @@ struct LongitudinalShape {
     b: f64,
     c: f64,
     d: f64,
-    /// Ex before its `(1 - PEX4 sgn(kappa_x))` factor, LEX and the cap at 1.
-    e_unsigned: f64,
-    pex4: f64,
-    lex: f64,
+    /// Ex (4.E14) where `kappa_x = kappa + SHx` is positive, negative and zero (or not a
+    /// number, which `sign` takes as zero): the only part of the curve that depends on kappa,
+    /// through `sgn(kappa_x)`, worked out for all three signs once per prepared contact
+    /// instead of at each of the tick's two slip ratios.
+    ex_positive: f64,
+    ex_negative: f64,
+    ex_zero: f64,
     sh: f64,
     sv: f64,
 }
@@ -260,23 +263,41 @@ impl LongitudinalShape {
         let kx = fz_n * (c.pkx1 + c.pkx2 * dfz) * (c.pkx3 * dfz).exp() * c.lkx; // (4.E15)
         let bx = kx / nonzero(cx * dx); // (4.E16)
         let sv = fz_n * (c.pvx1 + c.pvx2 * dfz) * c.lvx * lmux * shift_scale; // (4.E18)
+        let e_unsigned = c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz;
+        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
+        let ex = |sign_kappa_x: f64| (e_unsigned * (1.0 - c.pex4 * sign_kappa_x) * c.lex).min(1.0);
+        let ex_zero = ex(0.0);
+        // With PEX4 = 0 (the default set) `1 - 0 * sgn` is 1 exactly for every sign (0 * -1 is
+        // -0, and 1 - -0 is 1), so the three are one number.
+        let (ex_positive, ex_negative) = if c.pex4 == 0.0 {
+            (ex_zero, ex_zero)
+        } else {
+            (ex(1.0), ex(-1.0))
+        };
         Self {
             b: bx,
             c: cx,
             d: dx,
-            e_unsigned: c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz,
-            pex4: c.pex4,
-            lex: c.lex,
+            ex_positive,
+            ex_negative,
+            ex_zero,
             sh,
             sv,
         }
     }
 
     /// The curve at slip `kappa` (which sets only the sign factor of Ex).
+    #[inline(always)]
     fn curve(&self, kappa: f64) -> Curve {
         let kappa_x = kappa + self.sh; // (4.E10)
-        // (4.E14); MF 5.2 requires Ex <= 1, beyond which the curve folds back on itself.
-        let ex = (self.e_unsigned * (1.0 - self.pex4 * sign(kappa_x)) * self.lex).min(1.0);
+        // `sign(kappa_x)`'s three cases, NaN with zero
+        let ex = if kappa_x > 0.0 {
+            self.ex_positive
+        } else if kappa_x < 0.0 {
+            self.ex_negative
+        } else {
+            self.ex_zero
+        };
         Curve {
             b: self.b,
             c: self.c,
@@ -289,7 +310,9 @@ impl LongitudinalShape {
 }
 
 /// Pure lateral slip curve, (4.E19)-(4.E28), MF 5.2 camber terms. Returns the curve and the
-/// cornering stiffness Ky. `lmuy`: LMUY on this road ([`RoadFriction`]).
+/// cornering stiffness Ky. `lmuy`: LMUY on this road ([`RoadFriction`]). Inlined: called, its
+/// curve came back through memory and the prepared contact's part of it was copied over.
+#[inline(always)]
 fn lateral_curve(
     c: &MfCoefficients,
     load: &LoadPoint,
@@ -448,7 +471,6 @@ impl AtSlipAngle {
     /// [`Self::new`] at a load point worked out already (`has_load`: the load is finite and
     /// positive) on a road of these friction factors: the tick's own path, which shares the
     /// load point with the relaxation lengths and the friction factors with the slip caps.
-    /// Inlined into its callers so that its few hundred bytes are written where they are kept.
     #[inline(always)]
     pub(crate) fn at(
         c: &MfCoefficients,
@@ -459,50 +481,66 @@ impl AtSlipAngle {
         gamma_rad: f64,
         shift_scale: f64,
     ) -> Self {
-        let usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
+        let mut s = Self::default();
+        s.set_at(c, load, has_load, road, alpha_rad, gamma_rad, shift_scale);
+        s
+    }
+
+    /// `*self = Self::at(..)`, each field written as soon as it is known: inlined into the
+    /// prepared contact, the numbers worked out before a libm call are stored where they are
+    /// kept instead of on the stack across the call and copied over at the end.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn set_at(
+        &mut self,
+        c: &MfCoefficients,
+        load: &LoadPoint,
+        has_load: bool,
+        road: RoadFriction,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        shift_scale: f64,
+    ) {
         let (fz_n, dfz) = (load.fz_n, load.dfz);
+        self.usable = has_load && alpha_rad.is_finite() && gamma_rad.is_finite();
+        self.fz_n = fz_n;
         let shift_scale = clamped_shift_scale(shift_scale);
-        let fx_shape = LongitudinalShape::new(c, load, road.lmux, gamma_rad, shift_scale);
+        self.fx_shape = LongitudinalShape::new(c, load, road.lmux, gamma_rad, shift_scale);
         let shxa = c.rhx1; // (4.E57)
-        let (fy_curve, ky) = lateral_curve(c, load, road.lmuy, alpha_rad, gamma_rad, shift_scale);
-        let fy0 = fy_curve.eval(alpha_rad); // (4.E19)
-        let mu_y = fy_curve.d / fz_n;
+        self.rbx1 = c.rbx1;
+        self.rbx2 = c.rbx2;
+        self.lxal = c.lxal;
+        self.shxa = shxa;
+        self.alpha_s = alpha_rad + shxa; // (4.E53)
+        self.cxa = c.rcx1; // (4.E55)
+        self.exa = (c.rex1 + c.rex2 * dfz).min(1.0); // (4.E56)
+        self.rvy5 = c.rvy5;
+        self.rvy6 = c.rvy6;
+        self.lvyka = c.lvyka;
         let shyk = c.rhy1 + c.rhy2 * dfz; // (4.E65)
         let byk = c.rby1 * cos_atan(c.rby2 * (alpha_rad - c.rby3)) * c.lyka; // (4.E62)
         let cyk = c.rcy1; // (4.E63)
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0); // (4.E64)
-        let dvyk = mu_y
+        self.shyk = shyk;
+        self.byk = byk;
+        self.cyk = cyk;
+        self.eyk = eyk;
+        let (fy_curve, ky) = lateral_curve(c, load, road.lmuy, alpha_rad, gamma_rad, shift_scale);
+        self.ky_n_per_rad = ky;
+        let mu_y = fy_curve.d / fz_n;
+        self.mu_y = mu_y;
+        self.dvyk_n = mu_y
             * fz_n
             * (c.rvy1 + c.rvy2 * dfz + c.rvy3 * gamma_rad)
             * cos_atan(c.rvy4 * alpha_rad); // (4.E67)
-        Self {
-            usable,
-            fz_n,
-            fx_shape,
-            rbx1: c.rbx1,
-            rbx2: c.rbx2,
-            lxal: c.lxal,
-            shxa,
-            alpha_s: alpha_rad + shxa,             // (4.E53)
-            cxa: c.rcx1,                           // (4.E55)
-            exa: (c.rex1 + c.rex2 * dfz).min(1.0), // (4.E56)
-            ky_n_per_rad: ky,
-            fy0_n: fy0,
-            mu_y,
-            shyk,
-            byk,
-            cyk,
-            eyk,
-            gyk_at_zero: weighting_kernel(byk, cyk, eyk, shyk), // (4.E60)
-            dvyk_n: dvyk,
-            rvy5: c.rvy5,
-            rvy6: c.rvy6,
-            lvyka: c.lvyka,
-        }
+        self.fy0_n = fy_curve.eval(alpha_rad); // (4.E19)
+        self.gyk_at_zero = weighting_kernel(byk, cyk, eyk, shyk); // (4.E60)
     }
 
     /// Fx under combined slip at `kappa`, (4.E50)-(4.E57), and what [`Self::forces`] reports of
-    /// it: the pure-slip curve, Fx0 and Gxa.
+    /// it: the pure-slip curve, Fx0 and Gxa. Inlined: called from the commit, its four results
+    /// came back through memory though the commit reads one.
+    #[inline(always)]
     fn longitudinal(&self, kappa: f64) -> (f64, Curve, f64, f64) {
         let fx_curve = self.fx_shape.curve(kappa);
         let fx0 = fx_curve.eval(kappa); // (4.E9)
