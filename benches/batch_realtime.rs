@@ -34,7 +34,7 @@ fn bench_batch(c: &mut Criterion) {
         group.throughput(Throughput::Elements(1));
         group.bench_function("single_app", |b| b.iter(|| app.update()));
     }
-    for n in [1usize, 4, 16, 64] {
+    for n in [1usize, 4, 16, 32, 64] {
         let runs = (0..n)
             .map(|i| {
                 let s = scene(i);

@@ -270,7 +270,8 @@ pub fn tires_and_driveline_step(
     loads[car.driveline.drive.0] = LinearLoad::constant(car.drive_torque_nm);
     // Each wheel's contact is prepared once (all that does not depend on its spin) and then
     // predicted at the old spin and committed at the new one.
-    let mut prepared: [Option<(ContactInput, PreparedContact)>; 4] = Default::default();
+    let mut prepared: [Option<ContactInput>; 4] = Default::default();
+    let mut contacts: [PreparedContact; 4] = Default::default();
     for k in 0..4 {
         let omega = car.wheel_speed_radps(k);
         let wheel = &mut car.wheels[k];
@@ -298,10 +299,12 @@ pub fn tires_and_driveline_step(
             camber_rad: wheel.camber_rad,
             friction_scale: wheel.surface_mu_scale,
         };
-        // Prepared straight into its slot: a prepared contact is a few hundred bytes, and
-        // moving it there afterwards was a memcpy per wheel and tick.
-        let (_, contact) =
-            prepared[k].insert((input, car.tire.prepare(&wheel.tire_state, &input, dt)));
+        // Prepared straight into its slot, part by part: a prepared contact is a few hundred
+        // bytes, and moving a returned one there was a memcpy per wheel and tick.
+        car.tire
+            .prepare_into(&wheel.tire_state, &input, dt, &mut contacts[k]);
+        prepared[k] = Some(input);
+        let contact = &contacts[k];
         // Only the longitudinal force and its slope enter the driveline (the mirror changes
         // neither).
         let (fx_n, dfx_domega) = contact.predict_longitudinal(omega);
@@ -336,8 +339,8 @@ pub fn tires_and_driveline_step(
         let wheel = &mut car.wheels[k];
         wheel.spin_angle_rad = within_a_turn_rad(wheel.spin_angle_rad + omega * dt);
         match prepared {
-            Some((input, contact)) => {
-                let f = contact.commit(omega, &mut wheel.tire_state);
+            Some(input) => {
+                let f = contacts[k].commit(omega, &mut wheel.tire_state);
                 wheel.forces = mirror(f, corner_side(k));
                 wheel.vx_mps = input.vx_mps;
                 wheel.vy_mps = input.vy_mps * corner_side(k);
