@@ -28,6 +28,7 @@ use super::lu::{
 };
 use super::network::Network;
 use super::schur::{SchurBuffers, solve_reduced, solve_reduced_sparse};
+use super::small_step::{SmallStep, fits};
 use super::sparse::SparseKkt;
 
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
@@ -174,6 +175,11 @@ pub(super) struct StepScratch {
     w_mid: Vec<f64>,
     kkt: KktBuffers,
     sol: KktSolution,
+    /// The fixed-size buffers of the small step ([`super::small_step`]), boxed on the first step
+    /// (a few kB: a `Network` is moved and cloned whole); taken out for a step and put back.
+    small: Option<Box<SmallStep>>,
+    /// Step by the general path alone, never the small one: the tests' oracle for it.
+    general_only: bool,
 }
 
 /// Active-set passes a step may take before it accepts the last one (and flags it unsettled). An
@@ -283,6 +289,19 @@ impl Network {
             n,
             "load vector length must equal the shaft count"
         );
+        let kkt = &self.scratch.kkt;
+        let oracle = kkt.dense_only | kkt.full_only | kkt.dense_schur | self.scratch.general_only;
+        if !oracle && fits(self) {
+            // The first step goes the general way below: it sizes the general solve's buffers
+            // (for every stuck set), which the small step falls back on, so that no later step
+            // allocates.
+            if let Some(mut small) = self.scratch.small.take() {
+                self.small_step_into(&mut small, w, loads, dt_s, max_passes, report);
+                self.scratch.small = Some(small);
+                return;
+            }
+            self.scratch.small = Some(Box::default());
+        }
         // Taken out for the step so the buffers and the network can be borrowed apart; put back
         // at the end (moving the vectors, not their contents).
         let mut s = std::mem::take(&mut self.scratch);
@@ -338,7 +357,7 @@ impl Network {
 
     /// Starting guess for the active set: an element that was stuck stays stuck, a sliding one keeps
     /// its direction, one with no force is open.
-    fn guess_friction_states(&mut self, w: &[f64]) {
+    pub(super) fn guess_friction_states(&mut self, w: &[f64]) {
         for f in &mut self.friction {
             let capacity = f.law.static_torque_nm(f.force_n);
             let v = f.relative_speed(w);
@@ -459,6 +478,27 @@ impl Network {
         report.friction_passes = passes;
         report.unsettled = false;
         report.solve_failed = sol.failed;
+    }
+
+    /// [`Network::solve_kkt`] on the network's general buffers into `x` (`[accel;
+    /// multipliers]`, of length `n + m`): whether it failed (then `x` is zero). The fallback of
+    /// the small step.
+    pub(super) fn general_kkt_into(
+        &mut self,
+        w: &[f64],
+        loads: &[LinearLoad],
+        stuck: &[usize],
+        dt_s: f64,
+        x: &mut [f64],
+    ) -> bool {
+        let mut s = std::mem::take(&mut self.scratch);
+        self.solve_kkt(&mut s.kkt, &mut s.sol, w, loads, stuck, dt_s, 1.0);
+        let (xa, xl) = x.split_at_mut(s.sol.accel.len());
+        xa.copy_from_slice(&s.sol.accel);
+        xl.copy_from_slice(&s.sol.multipliers);
+        let failed = s.sol.failed;
+        self.scratch = s;
+        failed
     }
 
     /// Assembles and solves the KKT system
@@ -638,7 +678,7 @@ const KKT_RESIDUAL_TOLERANCE: f64 = 1e-9;
 /// with no element stuck the reduced residual is 1e-16..1e-15, as the LU's; with elements stuck
 /// it can reach 1e-12..1e-11 (the stuck rows tie a 0.01 kg m^2 member to a 2.7 kg m^2 wheel and
 /// the elimination loses digits), and those cases go to the full LU.
-const REDUCED_RESIDUAL_TOLERANCE: f64 = 1e-14;
+pub(super) const REDUCED_RESIDUAL_TOLERANCE: f64 = 1e-14;
 
 /// SVD iteration cap: a few hundred sweeps converge any matrix of this size; a cap makes a
 /// pathological one fail (and be reported) instead of looping.
@@ -777,6 +817,17 @@ impl Network {
     /// before it held H and G apart: the oracle the sparse path is compared with.
     pub(super) fn use_dense_schur(&mut self) {
         self.scratch.kkt.dense_schur = true;
+    }
+
+    /// Makes every later step take the general path (vectors sized per solve), never the small
+    /// step on fixed-size buffers: the oracle the small step is compared with.
+    pub(super) fn use_general_step(&mut self) {
+        self.scratch.general_only = true;
+    }
+
+    /// The small step's buffers, once a step has made them.
+    pub(super) fn scratch_small(&self) -> Option<&super::small_step::SmallStep> {
+        self.scratch.small.as_deref()
     }
 
     /// Makes every later step solve by the full structured LU, never by the reduced system.

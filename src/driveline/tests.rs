@@ -1061,3 +1061,73 @@ fn a_step_by_the_sparse_reduced_solve_equals_the_dense_one_through_stuck_set_cha
         }
     }
 }
+
+/// One KKT solve by the small step's fixed-size path equals the general solve (the solver as it
+/// was, reduced system first on H and G held apart) bit for bit, and takes the same decision to
+/// answer or to leave the solve to the full LU, for every driveline as the car builds it, every
+/// stuck set, loads from standstill to speed, two drive torques and two steps. Both outcomes
+/// are checked to occur.
+#[test]
+fn the_small_kkt_solve_equals_the_general_one_bit_for_bit_for_every_driveline_and_stuck_set() {
+    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    let (mut answered, mut left) = (0, 0);
+    for offset_nm in [0.0, 5.0] {
+        each_kkt_case(offset_nm, |d, w_in, w, loads, stuck| {
+            for dt_s in [5e-3, 1e-3] {
+                let (general, failed, reduced) =
+                    d.network
+                        .kkt_solution(w, loads, stuck, dt_s, KktPath::Default);
+                let small = d.network.small_kkt_solution(w, loads, stuck, dt_s);
+                let case = format!("{} at {w_in} rad/s, stuck {stuck:?}, step {dt_s}", d.kind());
+                assert_eq!(small.is_some(), reduced && !failed, "{case}: answered");
+                if let Some(x) = small {
+                    assert_eq!(bits(&x), bits(&general), "{case}: {x:?} vs {general:?}");
+                    answered += 1;
+                } else {
+                    left += 1;
+                }
+            }
+        });
+    }
+    assert!(answered >= 40 && left >= 4, "{answered} answered, {left} left");
+}
+
+/// A step by the small path on fixed-size buffers (what the car does) equals a step by the
+/// general path (the step as it was, vectors sized per solve) bit for bit, speeds and every
+/// number of the report, through every driveline's brakes and clutches opening, slipping,
+/// locking and breaking away: the stuck set (and with it G and the reduced system) changes
+/// within steps and from step to step while the fixed buffers are reused, and both the small
+/// answer and the fallback to the general solve occur.
+#[test]
+fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
+    for mut d in every_driveline_as_in_the_car() {
+        let mut oracle = d.clone();
+        oracle.network.use_general_step();
+        d.set_rolling_speed(5.0);
+        oracle.set_rolling_speed(5.0);
+        let mut changes = 0;
+        let mut last_stuck = Vec::new();
+        let mut passes = 0;
+        for k in 0..3000 {
+            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
+            d.step(&loads, 5e-3);
+            oracle.step(&loads, 5e-3);
+            assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
+            let stuck: Vec<SlipState> = d.network.friction.iter().map(|f| f.state).collect();
+            assert_eq!(stuck, oracle.network.friction.iter().map(|f| f.state).collect::<Vec<_>>());
+            changes += usize::from(stuck != last_stuck);
+            last_stuck = stuck;
+            passes += d.last_step.friction_passes;
+        }
+        // the first step goes the general way; every later pass the small way or by its fallback
+        let small = d.network.small_solves();
+        assert!(
+            small >= passes / 2 && small < passes,
+            "{}: {small} of {passes} passes solved small",
+            d.kind()
+        );
+        if d.kind().has_actuators() {
+            assert!(changes >= 20, "{}: {changes} changes", d.kind());
+        }
+    }
+}
