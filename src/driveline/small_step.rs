@@ -52,18 +52,20 @@ pub(super) struct SmallStep {
     stuck_len: usize,
     /// The states a pass solved with.
     solved_with: [SlipState; MAX_FRICTION],
+    /// The stuck elements as a mask (bit `k`).
+    stuck_mask: u64,
+    /// The network's structure the plans were made for, its generation
+    /// (`Network::structure_generation`; `None` before the first step) and whether it [`fits`].
+    structure: Structure,
+    generation: Option<u64>,
+    fits: bool,
+    /// The plans of the stuck sets met, and the slot the next new one takes.
+    plans: [Plan; PLANS],
+    next_plan: usize,
     /// H's diagonal `I_i - h D_i` (kg m^2).
     h: [f64; MAX_SHAFTS],
     /// The right-hand side `[T; -G w / h]`.
     rhs: [f64; MAX_SHAFTS + MAX_ROWS],
-    /// G by shaft: entry (row `r`, shaft `i`) at `r + i * MAX_ROWS`. Only the entries a row
-    /// names are written (and read): the others are never looked at.
-    g: [f64; MAX_SHAFTS * MAX_ROWS],
-    /// Per shaft, the rows of G that name it (bit `r`).
-    rows_of: [u64; MAX_SHAFTS],
-    /// The massless shafts (`H_ii == 0`), in network order, and their count.
-    massless: [usize; MAX_SHAFTS],
-    massless_len: usize,
     /// The reduced matrix, column-major with column stride [`MAX_Q`], then its LU factors.
     s: [f64; MAX_Q * MAX_Q],
     /// Its right-hand side, then its solution `[lambda; a_Z]`.
@@ -89,12 +91,14 @@ impl Default for SmallStep {
             stuck: [0; MAX_FRICTION],
             stuck_len: 0,
             solved_with: [SlipState::Open; MAX_FRICTION],
+            stuck_mask: 0,
+            structure: Structure::default(),
+            generation: None,
+            fits: false,
+            plans: std::array::from_fn(|_| Plan::default()),
+            next_plan: 0,
             h: [0.0; MAX_SHAFTS],
             rhs: [0.0; MAX_SHAFTS + MAX_ROWS],
-            g: [0.0; MAX_SHAFTS * MAX_ROWS],
-            rows_of: [0; MAX_SHAFTS],
-            massless: [0; MAX_SHAFTS],
-            massless_len: 0,
             s: [0.0; MAX_Q * MAX_Q],
             y: [0.0; MAX_Q],
             x: [0.0; MAX_SHAFTS + MAX_ROWS],
@@ -108,11 +112,237 @@ impl Default for SmallStep {
     }
 }
 
-/// Whether `net` fits the fixed-size buffers.
+impl SmallStep {
+    /// The slot of the plan for the pass's stuck set (`stuck_mask`, `stuck`) and the shafts
+    /// `massless_mask` massless, made now if it is not kept (into the oldest slot).
+    fn plan_slot(&mut self, massless_mask: u64) -> usize {
+        let key = (self.stuck_mask, massless_mask);
+        if let Some(slot) = self
+            .plans
+            .iter()
+            .position(|p| p.made && (p.stuck_mask, p.massless_mask) == key)
+        {
+            return slot;
+        }
+        let slot = self.next_plan;
+        self.next_plan = (slot + 1) % PLANS;
+        self.plans[slot].make(&self.structure, &self.stuck[..self.stuck_len], key.0, key.1);
+        slot
+    }
+
+    /// Makes the plans follow `net`'s structure: when it changed since they were made (its
+    /// generation or shaft count differs), they are all dropped and the structure copied again.
+    /// Whether `net` [`fits`].
+    fn follow_structure(&mut self, net: &Network) -> bool {
+        let same = self.generation == Some(net.structure_generation)
+            && self.structure.n == net.shafts.len()
+            && self.structure.mc == net.constraints.len()
+            && self.structure.nf == net.friction.len();
+        if !same {
+            self.generation = Some(net.structure_generation);
+            self.fits = fits(net);
+            self.structure = if self.fits {
+                Structure::of(net)
+            } else {
+                Structure::default()
+            };
+            for p in &mut self.plans {
+                p.made = false;
+            }
+        }
+        // the tests check on every step that the generation did not miss a change
+        #[cfg(test)]
+        assert!(!self.fits || self.structure.matches(net), "stale structure");
+        self.fits
+    }
+}
+
+/// Whether `net` fits the fixed-size buffers (and names only its own shafts: a network that
+/// does not takes the general step, which refuses it as it always did).
 pub(super) fn fits(net: &Network) -> bool {
-    net.shafts.len() <= MAX_SHAFTS
+    let n = net.shafts.len();
+    n <= MAX_SHAFTS
         && net.friction.len() <= MAX_FRICTION
         && net.constraints.len() + net.friction.len() <= MAX_ROWS
+        && net.constraints.iter().map(|c| c.terms.len()).sum::<usize>() <= MAX_TERMS
+        && net
+            .constraints
+            .iter()
+            .all(|c| c.terms.iter().all(|&(s, _)| s.0 < n))
+        && net
+            .friction
+            .iter()
+            .all(|f| f.a.0 < n && f.b.is_none_or(|b| b.0 < n))
+}
+
+/// Most terms of all ideal constraint rows together (the car's Rav-TVD has 11).
+const MAX_TERMS: usize = 32;
+/// Stuck sets whose plans are kept: a TVD's two elements have four.
+const PLANS: usize = 8;
+
+/// What the KKT solve reads of the network's structure, copied once: the ideal rows' terms
+/// (flattened, in order) and the friction elements' shafts. Copied again whenever the network's
+/// `structure_generation` (bumped by every `add_*`) or its counts change, so a network changed
+/// after its first step gets new plans, never stale ones (the tests check every step against
+/// the network itself, [`Structure::matches`]).
+#[derive(Debug, Clone, Default)]
+struct Structure {
+    /// Shaft count; 0 before the first step.
+    n: usize,
+    /// Ideal constraint rows.
+    mc: usize,
+    /// Friction elements.
+    nf: usize,
+    /// Row `r`'s terms are `row_end[r - 1]..row_end[r]` of `shaft` and `coeff`.
+    row_end: [usize; MAX_ROWS],
+    shaft: [usize; MAX_TERMS],
+    coeff: [f64; MAX_TERMS],
+    /// Each friction element's shafts `a` and `b`.
+    friction_a: [usize; MAX_FRICTION],
+    friction_b: [Option<usize>; MAX_FRICTION],
+}
+
+impl Structure {
+    /// Whether this is `net`'s structure, every coefficient to the bit.
+    #[cfg(test)]
+    fn matches(&self, net: &Network) -> bool {
+        if self.n != net.shafts.len()
+            || self.mc != net.constraints.len()
+            || self.nf != net.friction.len()
+        {
+            return false;
+        }
+        let mut from = 0;
+        for (c, &to) in net.constraints.iter().zip(&self.row_end) {
+            if c.terms.len() != to - from {
+                return false;
+            }
+            for (&(s, k), t) in c.terms.iter().zip(from..to) {
+                if s.0 != self.shaft[t] || k.to_bits() != self.coeff[t].to_bits() {
+                    return false;
+                }
+            }
+            from = to;
+        }
+        net.friction
+            .iter()
+            .enumerate()
+            .all(|(k, f)| f.a.0 == self.friction_a[k] && f.b.map(|b| b.0) == self.friction_b[k])
+    }
+
+    /// `net`'s structure (which [`fits`]).
+    fn of(net: &Network) -> Self {
+        let mut st = Self {
+            n: net.shafts.len(),
+            mc: net.constraints.len(),
+            nf: net.friction.len(),
+            ..Self::default()
+        };
+        let mut t = 0;
+        for (r, c) in net.constraints.iter().enumerate() {
+            for &(s, k) in &c.terms {
+                st.shaft[t] = s.0;
+                st.coeff[t] = k;
+                t += 1;
+            }
+            st.row_end[r] = t;
+        }
+        for (k, f) in net.friction.iter().enumerate() {
+            st.friction_a[k] = f.a.0;
+            st.friction_b[k] = f.b.map(|b| b.0);
+        }
+        st
+    }
+}
+
+/// What one stuck set's KKT solves share, worked out once from the [`Structure`]: G's entries
+/// per shaft, summed as the general assembly sums them, and the massless shafts.
+#[derive(Debug, Clone)]
+struct Plan {
+    /// Whether the plan was made (for the current structure).
+    made: bool,
+    /// Its key: the stuck elements and the massless shafts (bit masks).
+    stuck_mask: u64,
+    massless_mask: u64,
+    /// Rows of G (ideal, then the stuck elements') and unknowns of the reduced system.
+    m: usize,
+    q: usize,
+    /// Per shaft, the rows of G that name it in increasing order, their entries and count.
+    row: [[u8; MAX_ROWS]; MAX_SHAFTS],
+    g: [[f64; MAX_ROWS]; MAX_SHAFTS],
+    len: [u8; MAX_SHAFTS],
+    /// Every entry of G is finite.
+    g_finite: bool,
+    /// The massless shafts in network order, and their count.
+    massless: [usize; MAX_SHAFTS],
+    massless_len: usize,
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Self {
+            made: false,
+            stuck_mask: 0,
+            massless_mask: 0,
+            m: 0,
+            q: 0,
+            row: [[0; MAX_ROWS]; MAX_SHAFTS],
+            g: [[0.0; MAX_ROWS]; MAX_SHAFTS],
+            len: [0; MAX_SHAFTS],
+            g_finite: true,
+            massless: [0; MAX_SHAFTS],
+            massless_len: 0,
+        }
+    }
+}
+
+impl Plan {
+    /// The plan for the elements `stuck` held and the shafts `massless_mask` massless.
+    fn make(&mut self, st: &Structure, stuck: &[usize], stuck_mask: u64, massless_mask: u64) {
+        let (n, mc) = (st.n, st.mc);
+        let m = mc + stuck.len();
+        // G by shaft, each entry summed with `+=` from +0 over the row's terms in their order,
+        // as `Network::assemble_sparse` (and the dense assembly) sum it.
+        let mut g = [[0.0_f64; MAX_ROWS]; MAX_SHAFTS];
+        let mut rows_of = [0u64; MAX_SHAFTS];
+        let mut add = |r: usize, shaft: usize, coeff: f64| {
+            g[shaft][r] += coeff;
+            rows_of[shaft] |= 1u64 << r;
+        };
+        let mut from = 0;
+        for r in 0..mc {
+            for t in from..st.row_end[r] {
+                add(r, st.shaft[t], st.coeff[t]);
+            }
+            from = st.row_end[r];
+        }
+        for (j, &k) in stuck.iter().enumerate() {
+            add(mc + j, st.friction_a[k], 1.0);
+            if let Some(b) = st.friction_b[k] {
+                add(mc + j, b, -1.0);
+            }
+        }
+        self.g_finite = g.iter().flatten().all(|v| v.is_finite());
+        for i in 0..n {
+            let mut len = 0;
+            for_each_bit(rows_of[i], |r| {
+                self.row[i][len] = r as u8;
+                self.g[i][len] = g[i][r];
+                len += 1;
+            });
+            self.len[i] = len as u8;
+        }
+        self.massless_len = 0;
+        for_each_bit(massless_mask, |i| {
+            self.massless[self.massless_len] = i;
+            self.massless_len += 1;
+        });
+        self.m = m;
+        self.q = m + self.massless_len;
+        self.stuck_mask = stuck_mask;
+        self.massless_mask = massless_mask;
+        self.made = true;
+    }
 }
 
 /// `v` at length `n` (its contents are overwritten next): allocates only when it grows past its
@@ -127,7 +357,8 @@ fn at_len(v: &mut Vec<f64>, n: usize) -> &mut [f64] {
 
 impl Network {
     /// The step of [`Network::step_into`] with at most `max_passes` passes, on the fixed-size
-    /// buffers `b` (the network must [`fits`]; `w` and `loads` have the shaft count's length).
+    /// buffers `b` (`w` and `loads` have the shaft count's length): `false`, with nothing done,
+    /// when the network does not [`fits`] them.
     pub(super) fn small_step_into(
         &mut self,
         b: &mut SmallStep,
@@ -136,8 +367,11 @@ impl Network {
         dt_s: f64,
         max_passes: usize,
         report: &mut StepReport,
-    ) {
+    ) -> bool {
         let n = self.shaft_count();
+        if !b.follow_structure(self) {
+            return false;
+        }
         for (c, l) in b.loads[..n].iter_mut().zip(loads) {
             *c = LinearLoad {
                 torque_nm: l.torque_nm,
@@ -151,10 +385,12 @@ impl Network {
         loop {
             passes += 1;
             b.stuck_len = 0;
+            b.stuck_mask = 0;
             for (k, f) in self.friction.iter().enumerate() {
                 if f.state == SlipState::Stuck {
                     b.stuck[b.stuck_len] = k;
                     b.stuck_len += 1;
+                    b.stuck_mask |= 1 << k;
                 }
             }
             for (s, l) in b.with_slip[..n].iter_mut().zip(&b.loads[..n]) {
@@ -206,6 +442,7 @@ impl Network {
         }
         self.small_finish_step(b, w, dt_s, passes, failed, report);
         report.unsettled = unsettled;
+        true
     }
 
     /// [`Network::update_friction_states`] on the solution in `b.x`.
@@ -313,138 +550,148 @@ impl Network {
     /// `b.x`, as [`Network::solve_kkt`] does it when the reduced system answers: `true` when it
     /// does. `false` whenever the general solve would not take the reduced answer (a non-finite
     /// entry, a singular or inaccurate reduced system) or the reduced system is too large here:
-    /// the general solve must answer.
+    /// the general solve must answer. `b.structure` must be this network's (see
+    /// [`Structure::matches`]).
     fn small_kkt(&self, b: &mut SmallStep, w: &[f64], dt_s: f64) -> bool {
-        let n = self.shaft_count();
-        let mc = self.constraints.len();
+        let st = &b.structure;
+        let (n, mc) = (st.n, st.mc);
         let m = mc + b.stuck_len;
         let projection = 1.0;
-        // The right-hand side and H, as `assemble_rhs` and `assemble_sparse` write them.
+        // The right-hand side and H, as `assemble_rhs` and `assemble_sparse` write them, and
+        // which shafts are massless (part of the plan's key).
+        let mut massless = 0u64;
         for i in 0..n {
             b.rhs[i] = b.with_slip[i].torque_nm;
-            b.h[i] = self.shafts[i].inertia_kgm2 - dt_s * b.with_slip[i].slope_nm_per_radps;
-            b.rows_of[i] = 0;
+            let hi = self.shafts[i].inertia_kgm2 - dt_s * b.with_slip[i].slope_nm_per_radps;
+            b.h[i] = hi;
+            massless |= u64::from(hi == 0.0) << i;
         }
-        for (r, c) in self.constraints.iter().enumerate() {
+        let mut from = 0;
+        for r in 0..mc {
+            let to = st.row_end[r];
             let mut gw = 0.0;
-            for &(shaft, coeff) in &c.terms {
-                gw += coeff * w[shaft.0];
-                // zeroed first: each entry is summed from +0 as the dense assembly does, and a
-                // shaft named twice in a row gets both terms
-                b.g[r + shaft.0 * MAX_ROWS] = 0.0;
+            for t in from..to {
+                gw += st.coeff[t] * w[st.shaft[t]];
             }
             b.rhs[n + r] = -projection * gw / dt_s;
-            for &(shaft, coeff) in &c.terms {
-                b.g[r + shaft.0 * MAX_ROWS] += coeff;
-                b.rows_of[shaft.0] |= 1u64 << r;
-            }
+            from = to;
         }
         for j in 0..b.stuck_len {
-            let f = &self.friction[b.stuck[j]];
-            let r = mc + j;
+            let k = b.stuck[j];
             let mut gw = 0.0;
-            gw += w[f.a.0];
-            b.g[r + f.a.0 * MAX_ROWS] = 0.0;
-            if let Some(s) = f.b {
-                gw += -w[s.0];
-                b.g[r + s.0 * MAX_ROWS] = 0.0;
+            gw += w[st.friction_a[k]];
+            if let Some(s) = st.friction_b[k] {
+                gw += -w[s];
             }
-            b.rhs[n + r] = -projection * gw / dt_s;
-            b.g[r + f.a.0 * MAX_ROWS] += 1.0;
-            b.rows_of[f.a.0] |= 1u64 << r;
-            if let Some(s) = f.b {
-                b.g[r + s.0 * MAX_ROWS] += -1.0;
-                b.rows_of[s.0] |= 1u64 << r;
-            }
+            b.rhs[n + mc + j] = -projection * gw / dt_s;
         }
         let dim = n + m;
-        let (h, rows_of, g) = (&b.h[..n], &b.rows_of[..n], &b.g);
-        let rhs = &b.rhs[..dim];
-        // The finiteness check (the entries of G not written are +0 in the general solve).
-        let mut finite = h.iter().fold(true, |a, v| a & v.is_finite());
-        for (i, &rows) in rows_of.iter().enumerate() {
-            let col = &g[i * MAX_ROWS..(i + 1) * MAX_ROWS];
-            for_each_bit(rows, |r| finite &= col[r].is_finite());
-        }
-        if !(finite & rhs.iter().fold(true, |a, v| a & v.is_finite())) {
+        let slot = b.plan_slot(massless);
+        let SmallStep {
+            h,
+            rhs,
+            s,
+            y,
+            x,
+            g_x,
+            plans,
+            ..
+        } = b;
+        let plan = &plans[slot];
+        let (h, rhs) = (&h[..n], &rhs[..dim]);
+        // The finiteness check (G's entries are the plan's).
+        let finite = h.iter().fold(true, |a, v| a & v.is_finite());
+        if !(finite & plan.g_finite & rhs.iter().fold(true, |a, v| a & v.is_finite())) {
             return false;
         }
-        // The reduced system, as `schur::solve_reduced_sparse` builds it.
-        b.massless_len = 0;
-        for (i, &hi) in h.iter().enumerate() {
-            if hi == 0.0 {
-                b.massless[b.massless_len] = i;
-                b.massless_len += 1;
-            }
-        }
-        let q = m + b.massless_len;
+        let q = plan.q;
         if q > MAX_Q {
             return false;
         }
+        // The reduced system, as `schur::solve_reduced_sparse` builds it: each shaft's entries
+        // of G in increasing row order, as its bit loop visits them.
         let (rhs_a, rhs_c) = rhs.split_at(n);
-        let (s, y) = (&mut b.s, &mut b.y);
+        // Zeroed 8 rows at a time when that covers them: a fixed length is a few stores, a
+        // variable one a memset call per column.
+        let zero_rows = if q <= 8 { 8 } else { MAX_Q };
         for col in s.chunks_exact_mut(MAX_Q).take(q) {
-            col[..q].fill(0.0);
+            if zero_rows == 8 {
+                col[..8].fill(0.0);
+            } else {
+                col.fill(0.0);
+            }
         }
-        y[..m].copy_from_slice(rhs_c);
+        for (yr, &c) in y[..m].iter_mut().zip(rhs_c) {
+            *yr = c;
+        }
         for i in 0..n {
             let hi = h[i];
             if hi == 0.0 {
                 continue;
             }
-            let col = &g[i * MAX_ROWS..(i + 1) * MAX_ROWS];
-            let rows = rows_of[i];
+            let len = usize::from(plan.len[i]);
+            let (rows, gs) = (&plan.row[i][..len], &plan.g[i][..len]);
             let t_over_h = rhs_a[i] / hi;
-            for_each_bit(rows, |r| {
-                let g_r = col[r];
-                y[r] -= g_r * t_over_h;
+            for (&r, &g_r) in rows.iter().zip(gs) {
+                let r = usize::from(r);
+                y[r % MAX_Q] -= g_r * t_over_h;
                 let g_r_over_h = g_r / hi;
-                for_each_bit(rows, |c| s[r + c * MAX_Q] -= g_r_over_h * col[c]);
-            });
+                for (&c, &g_c) in rows.iter().zip(gs) {
+                    // the indices are below MAX_Q: the mask only spares the bounds check
+                    s[(r + usize::from(c) * MAX_Q) % (MAX_Q * MAX_Q)] -= g_r_over_h * g_c;
+                }
+            }
         }
-        let massless = &b.massless[..b.massless_len];
+        let massless = &plan.massless[..plan.massless_len];
         for (z, &j) in massless.iter().enumerate() {
             let at = m + z;
             y[at] = rhs_a[j];
-            let col = &g[j * MAX_ROWS..(j + 1) * MAX_ROWS];
-            for_each_bit(rows_of[j], |r| {
-                s[r + at * MAX_Q] = col[r];
-                s[at + r * MAX_Q] = col[r];
-            });
+            let len = usize::from(plan.len[j]);
+            for (&r, &g_r) in plan.row[j][..len].iter().zip(&plan.g[j][..len]) {
+                let r = usize::from(r);
+                s[r + at * MAX_Q] = g_r;
+                s[at + r * MAX_Q] = g_r;
+            }
         }
         if !solve_small_by_columns(s, q, y) || !y[..q].iter().all(|v| v.is_finite()) {
             return false;
         }
-        let (xa, xl) = b.x[..dim].split_at_mut(n);
-        xl.copy_from_slice(&y[..m]);
+        let (xa, xl) = x[..dim].split_at_mut(n);
+        for (xr, &v) in xl.iter_mut().zip(&y[..m]) {
+            *xr = v;
+        }
         for (z, &j) in massless.iter().enumerate() {
             xa[j] = y[m + z];
         }
-        let y = &y[..m];
         for i in 0..n {
             let hi = h[i];
             if hi == 0.0 {
                 continue;
             }
-            let col = &g[i * MAX_ROWS..(i + 1) * MAX_ROWS];
+            let len = usize::from(plan.len[i]);
             let mut t = rhs_a[i];
-            for_each_bit(rows_of[i], |r| t -= col[r] * y[r]);
+            for (&r, &g_r) in plan.row[i][..len].iter().zip(&plan.g[i][..len]) {
+                t -= g_r * y[usize::from(r) % MAX_Q];
+            }
             xa[i] = t / hi;
         }
         // The acceptance test, as `SparseKkt::residual_amax` and `solve_reduced_first` do it.
         let (xa, xl) = (&*xa, &*xl);
-        let g_x = &mut b.g_x[..m];
-        g_x.fill(0.0);
+        let g_x = &mut g_x[..m];
+        for v in g_x.iter_mut() {
+            *v = 0.0;
+        }
         let mut worst = 0.0_f64;
         for i in 0..n {
-            let col = &g[i * MAX_ROWS..(i + 1) * MAX_ROWS];
             let xi = xa[i];
             let mut kx = 0.0;
             kx += h[i] * xi;
-            for_each_bit(rows_of[i], |r| {
-                kx += col[r] * xl[r];
-                g_x[r] += col[r] * xi;
-            });
+            let len = usize::from(plan.len[i]);
+            for (&r, &g_r) in plan.row[i][..len].iter().zip(&plan.g[i][..len]) {
+                let r = usize::from(r);
+                kx += g_r * xl[r];
+                g_x[r] += g_r * xi;
+            }
             worst = worst.max((kx - rhs_a[i]).abs());
         }
         for (&y, &r) in g_x.iter().zip(rhs_c) {
@@ -454,10 +701,27 @@ impl Network {
     }
 }
 
+/// [`solve_small_body`] with the size `q` known to the compiler for the sizes the car's
+/// drivelines have (which unrolls its short loops), or not.
+fn solve_small_by_columns(s: &mut [f64; MAX_Q * MAX_Q], q: usize, y: &mut [f64; MAX_Q]) -> bool {
+    match q {
+        1 => solve_small_body(s, 1, y),
+        2 => solve_small_body(s, 2, y),
+        3 => solve_small_body(s, 3, y),
+        4 => solve_small_body(s, 4, y),
+        5 => solve_small_body(s, 5, y),
+        6 => solve_small_body(s, 6, y),
+        7 => solve_small_body(s, 7, y),
+        8 => solve_small_body(s, 8, y),
+        _ => solve_small_body(s, q, y),
+    }
+}
+
 /// `schur::solve_small_by_columns` (Gaussian elimination with partial pivoting, Golub and Van
 /// Loan, Matrix Computations, 4th ed., algorithm 3.4.1, by columns) on the `q x q` system held
 /// with column stride [`MAX_Q`]: the same operations in the same order.
-fn solve_small_by_columns(s: &mut [f64; MAX_Q * MAX_Q], q: usize, y: &mut [f64; MAX_Q]) -> bool {
+#[inline(always)]
+fn solve_small_body(s: &mut [f64; MAX_Q * MAX_Q], q: usize, y: &mut [f64; MAX_Q]) -> bool {
     for i in 0..q {
         // the pivot: the first row from i on of the largest magnitude in column i
         let col = &s[i * MAX_Q..i * MAX_Q + q];
@@ -539,7 +803,10 @@ impl Network {
         }
         b.stuck[..stuck.len()].copy_from_slice(stuck);
         b.stuck_len = stuck.len();
+        b.stuck_mask = stuck.iter().fold(0, |a, &k| a | 1 << k);
+        b.follow_structure(self);
         let m = self.constraints.len() + stuck.len();
-        self.small_kkt(&mut b, w, dt_s).then(|| b.x[..n + m].to_vec())
+        self.small_kkt(&mut b, w, dt_s)
+            .then(|| b.x[..n + m].to_vec())
     }
 }

@@ -28,7 +28,7 @@ use super::lu::{
 };
 use super::network::Network;
 use super::schur::{SchurBuffers, solve_reduced, solve_reduced_sparse};
-use super::small_step::{SmallStep, fits};
+use super::small_step::SmallStep;
 use super::sparse::SparseKkt;
 
 /// Linearised external load on one shaft: `T(w) = torque_nm + slope * (w - w_now)`.
@@ -291,16 +291,19 @@ impl Network {
         );
         let kkt = &self.scratch.kkt;
         let oracle = kkt.dense_only | kkt.full_only | kkt.dense_schur | self.scratch.general_only;
-        if !oracle && fits(self) {
+        if !oracle {
             // The first step goes the general way below: it sizes the general solve's buffers
             // (for every stuck set), which the small step falls back on, so that no later step
             // allocates.
             if let Some(mut small) = self.scratch.small.take() {
-                self.small_step_into(&mut small, w, loads, dt_s, max_passes, report);
+                let done = self.small_step_into(&mut small, w, loads, dt_s, max_passes, report);
                 self.scratch.small = Some(small);
-                return;
+                if done {
+                    return;
+                }
+            } else {
+                self.scratch.small = Some(Box::default());
             }
-            self.scratch.small = Some(Box::default());
         }
         // Taken out for the step so the buffers and the network can be borrowed apart; put back
         // at the end (moving the vectors, not their contents).

@@ -1089,7 +1089,10 @@ fn the_small_kkt_solve_equals_the_general_one_bit_for_bit_for_every_driveline_an
             }
         });
     }
-    assert!(answered >= 40 && left >= 4, "{answered} answered, {left} left");
+    assert!(
+        answered >= 40 && left >= 4,
+        "{answered} answered, {left} left"
+    );
 }
 
 /// A step by the small path on fixed-size buffers (what the car does) equals a step by the
@@ -1114,7 +1117,15 @@ fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
             oracle.step(&loads, 5e-3);
             assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
             let stuck: Vec<SlipState> = d.network.friction.iter().map(|f| f.state).collect();
-            assert_eq!(stuck, oracle.network.friction.iter().map(|f| f.state).collect::<Vec<_>>());
+            assert_eq!(
+                stuck,
+                oracle
+                    .network
+                    .friction
+                    .iter()
+                    .map(|f| f.state)
+                    .collect::<Vec<_>>()
+            );
             changes += usize::from(stuck != last_stuck);
             last_stuck = stuck;
             passes += d.last_step.friction_passes;
