@@ -1142,3 +1142,58 @@ fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
         }
     }
 }
+
+/// What the small step keeps of the network's structure (G's entries per stuck set, the rows'
+/// terms) follows a change of that structure after the network has been stepped: every
+/// driveline, stepped through stuck-set changes, then given a new shaft geared to a wheel and a
+/// brake on it, steps on bit for bit as the general step does (which derives everything afresh
+/// each solve), and the small path keeps answering after the change.
+#[test]
+fn the_small_step_follows_a_change_of_the_network_after_it_was_stepped() {
+    for mut d in every_driveline_as_in_the_car() {
+        let mut oracle = d.clone();
+        oracle.network.use_general_step();
+        d.set_rolling_speed(5.0);
+        oracle.set_rolling_speed(5.0);
+        let mut small_before_change = 0;
+        for k in 0..1600 {
+            if k == 800 {
+                small_before_change = d.network.small_solves();
+                for x in [&mut d, &mut oracle] {
+                    let wheel = x.wheels[0];
+                    let extra = x.add_free_shaft("extra", 0.5).unwrap();
+                    x.speeds_radps[extra.0] = 2.0 * x.speeds_radps[wheel.0];
+                    x.network.add_constraint(Constraint::gear_pair(
+                        "extra mesh",
+                        wheel,
+                        extra,
+                        2.0,
+                    ));
+                    x.network.add_friction(FrictionElement::brake(
+                        "B3",
+                        extra,
+                        FrictionLaw::paper_default(),
+                    ));
+                }
+            }
+            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
+            if k >= 800 {
+                // the new brake pulses too, so the new stuck sets are met
+                let f = if (t * 1.7).fract() < 0.4 { 3000.0 } else { 0.0 };
+                for x in [&mut d, &mut oracle] {
+                    let last = x.network.friction.len() - 1;
+                    x.network.friction[last].force_n = f;
+                }
+            }
+            d.step(&loads, 5e-3);
+            oracle.step(&loads, 5e-3);
+            assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
+        }
+        let after = d.network.small_solves() - small_before_change;
+        assert!(
+            after >= 400,
+            "{}: {after} small solves after the change",
+            d.kind()
+        );
+    }
+}
