@@ -65,16 +65,14 @@ pub struct Network {
     /// The rigid bodies, indexed by [`ShaftId`].
     pub shafts: Vec<Shaft>,
     /// The ideal constraints: the rows of G (read them with [`Network::constraints`]). Not
-    /// public: the step keeps what it derives from them ([`super::small_step`]) until
-    /// [`Network::add_constraint`] or [`Network::add_constraints`] changes them.
+    /// public: the step keeps what it derives from them ([`super::small_step`]) until their
+    /// number changes, so they change only by [`Network::add_constraint`] and
+    /// [`Network::add_constraints`] (code in this module must not edit a row in place).
     pub(super) constraints: Vec<Constraint>,
     /// The clutches and brakes (read them with [`Network::friction`]). Not public, for the same
-    /// reason: their shafts are part of the structure the step keeps; their force and state are
-    /// set through [`super::Driveline`].
+    /// reason: their shafts are part of the structure the step keeps (added only by
+    /// [`Network::add_friction`]); their force and state are set through [`super::Driveline`].
     pub(super) friction: Vec<FrictionElement>,
-    /// Counts the changes of the constraints and friction elements (every `add_*`), so the step
-    /// knows when what it derived from them is stale.
-    pub(super) structure_generation: u64,
     /// Buffers reused by every step, so stepping allocates nothing (no state: see the type).
     pub(super) scratch: StepScratch,
 }
@@ -86,27 +84,23 @@ impl Network {
             name: name.to_string(),
             inertia_kgm2,
         });
-        self.structure_generation += 1;
         ShaftId(self.shafts.len() - 1)
     }
 
     /// Adds a constraint row and returns its index (that of its multiplier).
     pub fn add_constraint(&mut self, c: Constraint) -> usize {
         self.constraints.push(c);
-        self.structure_generation += 1;
         self.constraints.len() - 1
     }
 
     /// Adds several constraints at once (a Ravigneaux set contributes two rows).
     pub fn add_constraints(&mut self, cs: impl IntoIterator<Item = Constraint>) {
         self.constraints.extend(cs);
-        self.structure_generation += 1;
     }
 
     /// Adds a friction element and returns its index.
     pub fn add_friction(&mut self, f: FrictionElement) -> usize {
         self.friction.push(f);
-        self.structure_generation += 1;
         self.friction.len() - 1
     }
 

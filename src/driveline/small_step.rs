@@ -54,10 +54,10 @@ pub(super) struct SmallStep {
     solved_with: [SlipState; MAX_FRICTION],
     /// The stuck elements as a mask (bit `k`).
     stuck_mask: u64,
-    /// The network's structure the plans were made for, its generation
-    /// (`Network::structure_generation`; `None` before the first step) and whether it [`fits`].
+    /// The network's structure the plans were made for, whether it was copied yet (not before
+    /// the first step) and whether it [`fits`].
     structure: Structure,
-    generation: Option<u64>,
+    copied: bool,
     fits: bool,
     /// The plans of the stuck sets met, and the slot the next new one takes.
     plans: [Plan; PLANS],
@@ -93,7 +93,7 @@ impl Default for SmallStep {
             solved_with: [SlipState::Open; MAX_FRICTION],
             stuck_mask: 0,
             structure: Structure::default(),
-            generation: None,
+            copied: false,
             fits: false,
             plans: std::array::from_fn(|_| Plan::default()),
             next_plan: 0,
@@ -130,16 +130,17 @@ impl SmallStep {
         slot
     }
 
-    /// Makes the plans follow `net`'s structure: when it changed since they were made (its
-    /// generation or shaft count differs), they are all dropped and the structure copied again.
-    /// Whether `net` [`fits`].
+    /// Makes the plans follow `net`'s structure: when it changed since they were made (the
+    /// constraints and friction elements change only by being added, so a changed structure
+    /// has changed counts), they are all dropped and the structure copied again. Whether `net`
+    /// [`fits`].
     fn follow_structure(&mut self, net: &Network) -> bool {
-        let same = self.generation == Some(net.structure_generation)
+        let same = self.copied
             && self.structure.n == net.shafts.len()
             && self.structure.mc == net.constraints.len()
             && self.structure.nf == net.friction.len();
         if !same {
-            self.generation = Some(net.structure_generation);
+            self.copied = true;
             self.fits = fits(net);
             self.structure = if self.fits {
                 Structure::of(net)
@@ -150,7 +151,7 @@ impl SmallStep {
                 p.made = false;
             }
         }
-        // the tests check on every step that the generation did not miss a change
+        // the tests check on every step that the counts did not miss a change
         #[cfg(test)]
         assert!(!self.fits || self.structure.matches(net), "stale structure");
         self.fits
@@ -182,7 +183,7 @@ const PLANS: usize = 8;
 
 /// What the KKT solve reads of the network's structure, copied once: the ideal rows' terms
 /// (flattened, in order) and the friction elements' shafts. Copied again whenever the network's
-/// `structure_generation` (bumped by every `add_*`) or its counts change, so a network changed
+/// counts change (its rows and elements are only ever added, by `add_*`), so a network changed
 /// after its first step gets new plans, never stale ones (the tests check every step against
 /// the network itself, [`Structure::matches`]).
 #[derive(Debug, Clone, Default)]

@@ -180,6 +180,9 @@ pub(super) struct StepScratch {
     small: Option<Box<SmallStep>>,
     /// Step by the general path alone, never the small one: the tests' oracle for it.
     general_only: bool,
+    /// Passes of the general step whose solve the reduced system answered (for the tests).
+    #[cfg(test)]
+    reduced_solves: usize,
 }
 
 /// Active-set passes a step may take before it accepts the last one (and flags it unsettled). An
@@ -335,6 +338,10 @@ impl Network {
                 }
             }
             self.solve_kkt(&mut s.kkt, &mut s.sol, w, &s.with_slip, &s.stuck, dt_s, 1.0);
+            #[cfg(test)]
+            {
+                s.reduced_solves += usize::from(s.kkt.reduced && !s.sol.failed);
+            }
             if s.sol.failed {
                 break;
             }
@@ -826,6 +833,12 @@ impl Network {
     /// step on fixed-size buffers: the oracle the small step is compared with.
     pub(super) fn use_general_step(&mut self) {
         self.scratch.general_only = true;
+    }
+
+    /// Passes of the general step (not the small step's fallback) whose solve the reduced
+    /// system answered, over every step so far.
+    pub(super) fn general_reduced_solves(&self) -> usize {
+        self.scratch.reduced_solves
     }
 
     /// The small step's buffers, once a step has made them.

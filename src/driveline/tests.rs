@@ -1130,13 +1130,18 @@ fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
             last_stuck = stuck;
             passes += d.last_step.friction_passes;
         }
-        // the first step goes the general way; every later pass the small way or by its fallback
+        // The small path answered on exactly the passes on which the general step's reduced
+        // system answered (the first step goes the general way): its fallback is taken only
+        // where the general solve leaves the reduced system too, never for a stale plan.
         let small = d.network.small_solves();
-        assert!(
-            small >= passes / 2 && small < passes,
+        let first = d.network.general_reduced_solves();
+        assert_eq!(
+            small + first,
+            oracle.network.general_reduced_solves(),
             "{}: {small} of {passes} passes solved small",
             d.kind()
         );
+        assert!(small >= passes / 2, "{}: {small} of {passes}", d.kind());
         if d.kind().has_actuators() {
             assert!(changes >= 20, "{}: {changes} changes", d.kind());
         }
