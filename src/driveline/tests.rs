@@ -1200,5 +1200,11 @@ fn the_small_step_follows_a_change_of_the_network_after_it_was_stepped() {
             "{}: {after} small solves after the change",
             d.kind()
         );
+        assert_eq!(
+            d.network.small_solves() + d.network.general_reduced_solves(),
+            oracle.network.general_reduced_solves(),
+            "{}: the small path fell back where the general solve did not",
+            d.kind()
+        );
     }
 }
