@@ -185,7 +185,7 @@ const PLANS: usize = 8;
 /// (flattened, in order) and the friction elements' shafts. Copied again whenever the network's
 /// counts change (its rows and elements are only ever added, by `add_*`), so a network changed
 /// after its first step gets new plans, never stale ones (the tests check every step against
-/// the network itself, [`Structure::matches`]).
+/// the network itself, `Structure::matches`).
 #[derive(Debug, Clone, Default)]
 struct Structure {
     /// Shaft count; 0 before the first step.
@@ -552,7 +552,7 @@ impl Network {
     /// does. `false` whenever the general solve would not take the reduced answer (a non-finite
     /// entry, a singular or inaccurate reduced system) or the reduced system is too large here:
     /// the general solve must answer. `b.structure` must be this network's (see
-    /// [`Structure::matches`]).
+    /// `Structure::matches`).
     fn small_kkt(&self, b: &mut SmallStep, w: &[f64], dt_s: f64) -> bool {
         let st = &b.structure;
         let (n, mc) = (st.n, st.mc);
