@@ -64,10 +64,15 @@ impl Constraint {
 pub struct Network {
     /// The rigid bodies, indexed by [`ShaftId`].
     pub shafts: Vec<Shaft>,
-    /// The ideal constraints: the rows of G.
-    pub constraints: Vec<Constraint>,
-    /// The clutches and brakes.
-    pub friction: Vec<FrictionElement>,
+    /// The ideal constraints: the rows of G (read them with [`Network::constraints`]). Not
+    /// public: the step keeps what it derives from them ([`super::small_step`]) until their
+    /// number changes, so they change only by [`Network::add_constraint`] and
+    /// [`Network::add_constraints`] (code in this module must not edit a row in place).
+    pub(super) constraints: Vec<Constraint>,
+    /// The clutches and brakes (read them with [`Network::friction`]). Not public, for the same
+    /// reason: their shafts are part of the structure the step keeps (added only by
+    /// [`Network::add_friction`]); their force and state are set through [`super::Driveline`].
+    pub(super) friction: Vec<FrictionElement>,
     /// Buffers reused by every step, so stepping allocates nothing (no state: see the type).
     pub(super) scratch: StepScratch,
 }
@@ -97,6 +102,16 @@ impl Network {
     pub fn add_friction(&mut self, f: FrictionElement) -> usize {
         self.friction.push(f);
         self.friction.len() - 1
+    }
+
+    /// The ideal constraints: the rows of G, in the order of their multipliers.
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.constraints
+    }
+
+    /// The clutches and brakes, in the order of `StepReport::friction_power_w`.
+    pub fn friction(&self) -> &[FrictionElement] {
+        &self.friction
     }
 
     /// Number of shafts.
