@@ -12,6 +12,7 @@ mod lu;
 mod network;
 mod params;
 mod schur;
+mod small_plan;
 mod small_step;
 mod solve;
 mod sparse;
