@@ -25,6 +25,7 @@
 //! The gate knows the pad only: when any other collider is in the world (none is today; a scene
 //! that adds obstacles would), it keeps every shell on.
 
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::*;
 
@@ -50,6 +51,28 @@ pub const SHELL_GATE_MARGIN_M: f32 = 0.03;
 /// for the next.
 const LOOKAHEAD_TICKS: f32 = 2.0;
 
+/// The pad alone among the world's colliders, but for the cars' shells: what the gate's
+/// clearance is measured against.
+#[derive(SystemParam)]
+pub struct PadOnly<'w, 's> {
+    pads: Query<'w, 's, &'static GlobalTransform, (With<TestPad>, With<Collider>)>,
+    /// Any collider that is neither the pad nor a shell.
+    others: Query<'w, 's, (), OtherColliders>,
+}
+
+/// A collider that is neither the pad nor a body shell.
+type OtherColliders = (With<Collider>, Without<TestPad>, Without<BodyShell>);
+
+impl PadOnly<'_, '_> {
+    /// The pad's plane (a point on it, its unit normal), when it is the only collider besides
+    /// the shells.
+    fn plane(&self) -> Option<(Vec3, Vec3)> {
+        let pad = self.pads.single().ok().filter(|_| self.others.is_empty())?;
+        let (_, rotation, translation) = pad.to_scale_rotation_translation();
+        Some((translation, rotation * Vec3::Y))
+    }
+}
+
 /// Enables or disables each car's body shell collider for this tick's physics step (the module's
 /// doc says when and why). Runs before rapier's sync, whose command flush applies it.
 pub fn gate_body_shells(
@@ -57,19 +80,17 @@ pub fn gate_body_shells(
     mut commands: Commands,
     keep_on: Option<Res<KeepBodyShellsOn>>,
     contexts: Query<&RapierContextSimulation>,
-    pads: Query<&GlobalTransform, (With<TestPad>, With<Collider>)>,
-    others: Query<(), (With<Collider>, Without<TestPad>, Without<BodyShell>)>,
+    pad: PadOnly,
     bodies: Query<(&Transform, &Velocity), With<Car>>,
     shells: Query<(Entity, &ChildOf, Has<ColliderDisabled>), With<BodyShell>>,
 ) {
     let dt_s = time.delta_secs();
-    // The pad's plane (a point on it, its unit normal); none, or other colliders: every shell on.
-    let plane = match (keep_on, contexts.single(), pads.single()) {
-        (None, Ok(context), Ok(pad)) if others.is_empty() && dt_s > 0.0 => {
-            let (_, rotation, translation) = pad.to_scale_rotation_translation();
+    // The pad's plane and how near a shell may come; no pad, or other colliders: every shell on.
+    let plane = match (keep_on, contexts.single(), pad.plane()) {
+        (None, Ok(context), Some((point, normal))) if dt_s > 0.0 => {
             let reach_m =
                 context.integration_parameters.prediction_distance() + SHELL_GATE_MARGIN_M;
-            Some((translation, rotation * Vec3::Y, reach_m))
+            Some((point, normal, reach_m))
         }
         _ => None,
     };

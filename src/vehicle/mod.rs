@@ -23,7 +23,7 @@ mod suspension;
 mod systems;
 mod yaw_control;
 
-pub use body_shell::{BodyShell, KeepBodyShellsOn, SHELL_GATE_MARGIN_M, gate_body_shells};
+pub use body_shell::{BodyShell, KeepBodyShellsOn, PadOnly, SHELL_GATE_MARGIN_M, gate_body_shells};
 pub use car::{Car, Contact, Wheel, bevy_to_iso, iso_to_bevy};
 pub use command::{CarCommand, DriveCommand};
 pub use driver::{PathPoint, PurePursuit, TargetPath};
