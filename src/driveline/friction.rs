@@ -178,4 +178,28 @@ impl FrictionElement {
     pub fn is_brake(&self) -> bool {
         self.b.is_none()
     }
+
+    /// Its state after one active-set pass of a step: stuck, it breaks away in the direction it
+    /// is pushed when its holding torque `holding_nm` (its multiplier; read only when stuck)
+    /// exceeds its static capacity; sliding, it sticks when its relative speed at the pass's
+    /// end-of-step speeds `w_new` has reversed.
+    #[inline]
+    pub(super) fn state_after_pass(&self, holding_nm: f64, w_new: &[f64]) -> SlipState {
+        match self.state {
+            SlipState::Stuck => {
+                if holding_nm.abs() > self.law.static_torque_nm(self.force_n) {
+                    if holding_nm > 0.0 {
+                        SlipState::Forward
+                    } else {
+                        SlipState::Backward
+                    }
+                } else {
+                    SlipState::Stuck
+                }
+            }
+            SlipState::Forward if self.relative_speed(w_new) < 0.0 => SlipState::Stuck,
+            SlipState::Backward if self.relative_speed(w_new) > 0.0 => SlipState::Stuck,
+            s => s,
+        }
+    }
 }

@@ -216,7 +216,20 @@ fn back_substitute(s: &[f64], q: usize, y: &mut [f64]) {
 /// with the largest magnitude in column `i` (the first of equals) is swapped into row `i`, in
 /// `s` from column `i` on and in `y`. `false` when that column is zero there (singular).
 fn pivot(s: &mut [f64], q: usize, y: &mut [f64], i: usize) -> bool {
-    let col = &s[i * q..(i + 1) * q];
+    pivot_with_stride(s, q, q, y, i)
+}
+
+/// [`pivot`] on a system whose columns are `stride` apart (`stride >= q`; the small step keeps
+/// its systems in fixed-size buffers, `driveline::small_step`).
+#[inline(always)]
+pub(super) fn pivot_with_stride(
+    s: &mut [f64],
+    stride: usize,
+    q: usize,
+    y: &mut [f64],
+    i: usize,
+) -> bool {
+    let col = &s[i * stride..i * stride + q];
     let mut piv = i;
     let mut best = col[i].abs();
     for (r, v) in col.iter().enumerate().skip(i + 1) {
@@ -231,7 +244,7 @@ fn pivot(s: &mut [f64], q: usize, y: &mut [f64], i: usize) -> bool {
     }
     if piv != i {
         for c in i..q {
-            s.swap(i + c * q, piv + c * q);
+            s.swap(i + c * stride, piv + c * stride);
         }
         y.swap(i, piv);
     }

@@ -25,6 +25,7 @@
 use super::friction::SlipState;
 use super::lu::amax;
 use super::network::Network;
+use super::schur::pivot_with_stride;
 use super::small_plan::{MAX_FRICTION, MAX_ROWS, MAX_SHAFTS, PLANS, Plan, Structure, fits};
 use super::solve::{LinearLoad, REDUCED_RESIDUAL_TOLERANCE, StepReport};
 
@@ -263,24 +264,13 @@ impl Network {
         // the stuck elements are met in the order of their rows
         let mut row = 0;
         for f in &mut self.friction {
-            let next = match f.state {
-                SlipState::Stuck => {
-                    let holding = multipliers[m + row];
-                    row += 1;
-                    if holding.abs() > f.law.static_torque_nm(f.force_n) {
-                        if holding > 0.0 {
-                            SlipState::Forward
-                        } else {
-                            SlipState::Backward
-                        }
-                    } else {
-                        SlipState::Stuck
-                    }
-                }
-                SlipState::Forward if f.relative_speed(w_new) < 0.0 => SlipState::Stuck,
-                SlipState::Backward if f.relative_speed(w_new) > 0.0 => SlipState::Stuck,
-                s => s,
+            let holding_nm = if f.state == SlipState::Stuck {
+                row += 1;
+                multipliers[m + row - 1]
+            } else {
+                0.0
             };
+            let next = f.state_after_pass(holding_nm, w_new);
             if next != f.state {
                 f.state = next;
                 changed = true;
@@ -528,25 +518,8 @@ fn solve_small_by_columns(s: &mut [f64; MAX_Q * MAX_Q], q: usize, y: &mut [f64; 
 #[inline(always)]
 fn solve_small_body(s: &mut [f64; MAX_Q * MAX_Q], q: usize, y: &mut [f64; MAX_Q]) -> bool {
     for i in 0..q {
-        // the pivot: the first row from i on of the largest magnitude in column i
-        let col = &s[i * MAX_Q..i * MAX_Q + q];
-        let mut piv = i;
-        let mut best = col[i].abs();
-        for (r, v) in col.iter().enumerate().skip(i + 1) {
-            let v = v.abs();
-            if v > best {
-                best = v;
-                piv = r;
-            }
-        }
-        if best == 0.0 {
+        if !pivot_with_stride(s, MAX_Q, q, y, i) {
             return false;
-        }
-        if piv != i {
-            for c in i..q {
-                s.swap(i + c * MAX_Q, piv + c * MAX_Q);
-            }
-            y.swap(i, piv);
         }
         let (left, right) = s.split_at_mut((i + 1) * MAX_Q);
         let col_i = &mut left[i * MAX_Q..i * MAX_Q + q];

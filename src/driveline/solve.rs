@@ -400,24 +400,13 @@ impl Network {
         let mut changed = false;
         for k in 0..self.friction.len() {
             let f = &self.friction[k];
-            let next = match f.state {
-                SlipState::Stuck => {
-                    let row = stuck.iter().position(|&s| s == k).expect("stuck row");
-                    let holding = sol.multipliers[m + row];
-                    if holding.abs() > f.law.static_torque_nm(f.force_n) {
-                        if holding > 0.0 {
-                            SlipState::Forward
-                        } else {
-                            SlipState::Backward
-                        }
-                    } else {
-                        SlipState::Stuck
-                    }
-                }
-                SlipState::Forward if f.relative_speed(w_new) < 0.0 => SlipState::Stuck,
-                SlipState::Backward if f.relative_speed(w_new) > 0.0 => SlipState::Stuck,
-                s => s,
+            let holding_nm = if f.state == SlipState::Stuck {
+                let row = stuck.iter().position(|&s| s == k).expect("stuck row");
+                sol.multipliers[m + row]
+            } else {
+                0.0
             };
+            let next = f.state_after_pass(holding_nm, w_new);
             if next != f.state {
                 self.friction[k].state = next;
                 changed = true;

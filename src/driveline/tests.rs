@@ -1040,26 +1040,48 @@ fn the_sparse_reduced_solve_equals_the_dense_one_bit_for_bit_for_every_driveline
 /// of G, changes within steps and from step to step while the buffers are reused).
 #[test]
 fn a_step_by_the_sparse_reduced_solve_equals_the_dense_one_through_stuck_set_changes() {
+    step_beside_oracle(|n| n.use_dense_schur());
+}
+
+/// Steps every driveline as the car builds it and a copy of it (`oracle` chooses the copy's
+/// solve path) side by side through 3000 pulsed steps from 5 rad/s ([`pulse`]): after each the
+/// speeds, every number of the report and the friction states must be the same to the bit, and
+/// a driveline with actuators must have changed its stuck set at least 20 times. Returns each
+/// driveline with its copy and the active-set passes it took, for the caller's own checks.
+fn step_beside_oracle(oracle: impl Fn(&mut Network)) -> Vec<(Driveline, Driveline, usize)> {
+    let states = |d: &Driveline| {
+        d.network
+            .friction
+            .iter()
+            .map(|f| f.state)
+            .collect::<Vec<_>>()
+    };
+    let mut out = Vec::new();
     for mut d in every_driveline_as_in_the_car() {
-        let mut oracle = d.clone();
-        oracle.network.use_dense_schur();
+        let mut copy = d.clone();
+        oracle(&mut copy.network);
         d.set_rolling_speed(5.0);
-        oracle.set_rolling_speed(5.0);
+        copy.set_rolling_speed(5.0);
         let mut changes = 0;
         let mut last_stuck = Vec::new();
+        let mut passes = 0;
         for k in 0..3000 {
-            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
+            let (t, loads) = pulse(&mut [&mut d, &mut copy], k);
             d.step(&loads, 5e-3);
-            oracle.step(&loads, 5e-3);
-            assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
-            let stuck: Vec<SlipState> = d.network.friction.iter().map(|f| f.state).collect();
+            copy.step(&loads, 5e-3);
+            assert_eq!(step_bits(&d), step_bits(&copy), "{} t={t}", d.kind());
+            let stuck = states(&d);
+            assert_eq!(stuck, states(&copy), "{} t={t}", d.kind());
             changes += usize::from(stuck != last_stuck);
             last_stuck = stuck;
+            passes += d.last_step.friction_passes;
         }
         if d.kind().has_actuators() {
             assert!(changes >= 20, "{}: {changes} changes", d.kind());
         }
+        out.push((d, copy, passes));
     }
+    out
 }
 
 /// One KKT solve by the small step's fixed-size path equals the general solve (the solver as it
@@ -1103,33 +1125,7 @@ fn the_small_kkt_solve_equals_the_general_one_bit_for_bit_for_every_driveline_an
 /// answer and the fallback to the general solve occur.
 #[test]
 fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
-    for mut d in every_driveline_as_in_the_car() {
-        let mut oracle = d.clone();
-        oracle.network.use_general_step();
-        d.set_rolling_speed(5.0);
-        oracle.set_rolling_speed(5.0);
-        let mut changes = 0;
-        let mut last_stuck = Vec::new();
-        let mut passes = 0;
-        for k in 0..3000 {
-            let (t, loads) = pulse(&mut [&mut d, &mut oracle], k);
-            d.step(&loads, 5e-3);
-            oracle.step(&loads, 5e-3);
-            assert_eq!(step_bits(&d), step_bits(&oracle), "{} t={t}", d.kind());
-            let stuck: Vec<SlipState> = d.network.friction.iter().map(|f| f.state).collect();
-            assert_eq!(
-                stuck,
-                oracle
-                    .network
-                    .friction
-                    .iter()
-                    .map(|f| f.state)
-                    .collect::<Vec<_>>()
-            );
-            changes += usize::from(stuck != last_stuck);
-            last_stuck = stuck;
-            passes += d.last_step.friction_passes;
-        }
+    for (d, oracle, passes) in step_beside_oracle(|n| n.use_general_step()) {
         // The small path answered on exactly the passes on which the general step's reduced
         // system answered (the first step goes the general way): its fallback is taken only
         // where the general solve leaves the reduced system too, never for a stale plan.
@@ -1142,9 +1138,6 @@ fn a_step_by_the_small_path_equals_the_general_one_through_stuck_set_changes() {
             d.kind()
         );
         assert!(small >= passes / 2, "{}: {small} of {passes}", d.kind());
-        if d.kind().has_actuators() {
-            assert!(changes >= 20, "{}: {changes} changes", d.kind());
-        }
     }
 }
 
