@@ -184,7 +184,7 @@ impl FrictionElement {
     /// exceeds its static capacity; sliding, it sticks when its relative speed at the pass's
     /// end-of-step speeds `w_new` has reversed.
     #[inline]
-    pub(super) fn state_after_pass(&self, holding_nm: f64, w_new: &[f64]) -> SlipState {
+    fn state_after_pass(&self, holding_nm: f64, w_new: &[f64]) -> SlipState {
         match self.state {
             SlipState::Stuck => {
                 if holding_nm.abs() > self.law.static_torque_nm(self.force_n) {
@@ -202,4 +202,30 @@ impl FrictionElement {
             s => s,
         }
     }
+}
+
+/// One active-set pass over `friction` ([`FrictionElement::state_after_pass`] for each), the
+/// stuck elements' holding torques `stuck_holding_nm` in network order (the order of their rows
+/// in G): whether any state changed.
+pub(super) fn apply_pass(
+    friction: &mut [FrictionElement],
+    stuck_holding_nm: &[f64],
+    w_new: &[f64],
+) -> bool {
+    let mut changed = false;
+    let mut row = 0;
+    for f in friction {
+        let holding_nm = if f.state == SlipState::Stuck {
+            row += 1;
+            stuck_holding_nm[row - 1]
+        } else {
+            0.0
+        };
+        let next = f.state_after_pass(holding_nm, w_new);
+        if next != f.state {
+            f.state = next;
+            changed = true;
+        }
+    }
+    changed
 }

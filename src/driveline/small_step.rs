@@ -22,7 +22,7 @@
 //! general solve, which takes the same decision and goes on to the full LU and the SVD: the
 //! fallback runs on exactly the ticks it ran on before.
 
-use super::friction::SlipState;
+use super::friction::{SlipState, apply_pass};
 use super::lu::amax;
 use super::network::Network;
 use super::schur::pivot_with_stride;
@@ -259,24 +259,7 @@ impl Network {
         for ((wn, wi), ai) in b.w_new[..n].iter_mut().zip(w).zip(accel) {
             *wn = wi + dt_s * ai;
         }
-        let w_new = &b.w_new[..n];
-        let mut changed = false;
-        // the stuck elements are met in the order of their rows
-        let mut row = 0;
-        for f in &mut self.friction {
-            let holding_nm = if f.state == SlipState::Stuck {
-                row += 1;
-                multipliers[m + row - 1]
-            } else {
-                0.0
-            };
-            let next = f.state_after_pass(holding_nm, w_new);
-            if next != f.state {
-                f.state = next;
-                changed = true;
-            }
-        }
-        changed
+        apply_pass(&mut self.friction, &multipliers[m..], &b.w_new[..n])
     }
 
     /// [`Network::finish_step`] on the solution in `b.x` (zero when the solve `failed`).

@@ -21,7 +21,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::friction::SlipState;
+use super::friction::{SlipState, apply_pass};
 use super::lu::{
     STRUCTURED_MAX_DIM, amax, for_each_bit, lu_factor_dense, lu_factor_structured, lu_solve,
     residual_amax, residual_amax_structured, row_bit,
@@ -347,7 +347,7 @@ impl Network {
             }
             s.solved_with.clear();
             s.solved_with.extend(self.friction.iter().map(|f| f.state));
-            let changed = self.update_friction_states(w, &s.sol, &s.stuck, dt_s, &mut s.w_new);
+            let changed = self.update_friction_states(w, &s.sol, dt_s, &mut s.w_new);
             if changed && passes >= max_passes.max(1) {
                 // The accepted solution is the one solved with the states before this pass's
                 // change: put them back, so its torques and stuck multipliers line up.
@@ -390,29 +390,14 @@ impl Network {
         &mut self,
         w: &[f64],
         sol: &KktSolution,
-        stuck: &[usize],
         dt_s: f64,
         w_new: &mut Vec<f64>,
     ) -> bool {
         let m = self.constraints.len();
         w_new.clear();
         w_new.extend(w.iter().zip(&sol.accel).map(|(wi, ai)| wi + dt_s * ai));
-        let mut changed = false;
-        for k in 0..self.friction.len() {
-            let f = &self.friction[k];
-            let holding_nm = if f.state == SlipState::Stuck {
-                let row = stuck.iter().position(|&s| s == k).expect("stuck row");
-                sol.multipliers[m + row]
-            } else {
-                0.0
-            };
-            let next = f.state_after_pass(holding_nm, w_new);
-            if next != f.state {
-                self.friction[k].state = next;
-                changed = true;
-            }
-        }
-        changed
+        // the pass's stuck rows follow the network's order of its elements
+        apply_pass(&mut self.friction, &sol.multipliers[m..], w_new)
     }
 
     /// Applies the accepted solution `s.sol` (under the clamped loads `s.loads`) to the speeds
