@@ -150,10 +150,10 @@ pub(crate) struct PlayArgs {
     /// Graphics quality: low, medium, high, or auto (low on a software renderer such as
     /// llvmpipe, high on a GPU); G cycles it in the window.
     #[arg(long, default_value = "auto", value_name = "LEVEL")]
-    pub(crate) quality: crate::gui::QualityRequest,
+    pub(crate) quality: crate::window_options::QualityRequest,
     /// The window's size in pixels, WIDTHxHEIGHT (default: fitted to the screen).
     #[arg(long, value_name = "WxH")]
-    pub(crate) size: Option<crate::gui::WindowSize>,
+    pub(crate) size: Option<crate::window_options::WindowSize>,
 }
 
 // `tvdsim replay verify FILE`.
@@ -220,10 +220,10 @@ pub(crate) struct DriveArgs {
     /// Graphics quality: low, medium, high, or auto (low on a software renderer such as
     /// llvmpipe, high on a GPU); G cycles it in the window.
     #[arg(long, default_value = "auto", value_name = "LEVEL")]
-    pub(crate) quality: crate::gui::QualityRequest,
+    pub(crate) quality: crate::window_options::QualityRequest,
     /// The window's size in pixels, WIDTHxHEIGHT (default: fitted to the screen).
     #[arg(long, value_name = "WxH")]
-    pub(crate) size: Option<crate::gui::WindowSize>,
+    pub(crate) size: Option<crate::window_options::WindowSize>,
 }
 
 // `tvdsim paper`: which studies, and where their files go.

@@ -4,7 +4,7 @@
 use super::Exit;
 use super::args::DriveArgs;
 use super::scenes::load_scenes;
-use super::window::{check_window_args, open_window};
+use super::window::{Opening, check_window_args, open_window};
 
 /// Opens the window; an existing `--record` file is refused before anything else, so it is kept.
 pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
@@ -26,12 +26,12 @@ pub(super) fn run(args: &DriveArgs) -> Result<(), Exit> {
         },
     };
     check_window_args(args.after)?;
-    let options = crate::gui::DriveOptions {
+    let options = crate::window_options::DriveOptions {
         screenshot: args.screenshot.clone(),
         after_s: args.after,
         record: args.record.clone(),
         quality: args.quality,
         size: args.size.unwrap_or_default(),
     };
-    open_window(scene, options, None)
+    open_window(scene, options, Opening::Drive)
 }

@@ -1,9 +1,42 @@
-//! What `drive` and `replay FILE` share: the checks before a window opens, and its end.
+//! What `drive` and `replay FILE` share: the checks before a window opens, and its end. Without
+//! the `window` feature there is no window to open: both commands read and check their input as
+//! in the window build, then exit 2 naming the build that has the window.
+
+use std::path::PathBuf;
 
 use super::Exit;
+use crate::replay::Replay;
+use crate::scene::Scene;
+use crate::window_options::DriveOptions;
 
-/// The window needs a display; --after must be a time.
+/// What the window opens on.
+pub(super) enum Opening {
+    /// The user drives the scene.
+    Drive,
+    /// A replay's recorded commands play, from `at_s` seconds into its timeline.
+    Replay {
+        /// The replay, read and checked.
+        replay: Box<Replay>,
+        /// The file it was read from (shown in the window).
+        file: PathBuf,
+        /// Where on the timeline playback starts (s).
+        at_s: f64,
+    },
+}
+
+/// The window needs a display (and, before that, a build with the window); --after must be a
+/// time.
 pub(super) fn check_window_args(after_s: f64) -> Result<(), Exit> {
+    if !cfg!(feature = "window") {
+        return Err(Exit::Usage(
+            "this tvdsim was built without the window (`--no-default-features`), so `drive` and \
+             `replay FILE` cannot open one: build the default features (`cargo build --release`) \
+             for the window; every headless command (`run`, `check`, `paper`, `maneuvers`, \
+             `sweep`, `replay verify`, ...) works here"
+                .to_string(),
+        ));
+    }
+    #[cfg(feature = "window")]
     if !crate::gui::display_available() {
         return Err(Exit::Failure(
             "no display (DISPLAY is not set), so no window: use the headless commands \
@@ -19,18 +52,36 @@ pub(super) fn check_window_args(after_s: f64) -> Result<(), Exit> {
     Ok(())
 }
 
-/// Opens the window on `scene` (a drive, or a replay's first segment when `playback` is given) and
-/// returns when it closes, its exit as the command's.
+/// Opens the window on `scene` (a drive, or a replay's first segment for playback) and returns
+/// when it closes, its exit as the command's.
+#[cfg(feature = "window")]
 pub(super) fn open_window(
-    scene: crate::scene::Scene,
-    options: crate::gui::DriveOptions,
-    playback: Option<crate::gui::Playback>,
+    scene: Scene,
+    options: DriveOptions,
+    opening: Opening,
 ) -> Result<(), Exit> {
     let car = crate::sim::build_car(&scene)?;
+    let playback = match opening {
+        Opening::Drive => None,
+        Opening::Replay { replay, file, at_s } => {
+            Some(crate::gui::Playback::new(*replay, file, at_s))
+        }
+    };
     let exit = crate::gui::run_window(scene, car, options, playback);
     if exit.is_success() {
         Ok(())
     } else {
         Err(Exit::Failure("the window could not render".to_string()))
     }
+}
+
+/// Without the window feature [`check_window_args`] has refused already; this is never reached
+/// with a valid command, and says the same if it is.
+#[cfg(not(feature = "window"))]
+pub(super) fn open_window(
+    _scene: Scene,
+    _options: DriveOptions,
+    _opening: Opening,
+) -> Result<(), Exit> {
+    check_window_args(0.0)
 }

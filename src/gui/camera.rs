@@ -7,8 +7,8 @@ use bevy::prelude::*;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 
 use super::WindowSet;
-use super::quality::Quality;
 use super::vehicle_visual::CarVisualRoot;
+use crate::window_options::Quality;
 
 /// Which camera the window looks through.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]

@@ -30,12 +30,11 @@ mod vehicle_visual;
 mod view;
 mod window_size;
 
+pub use crate::window_options::{DriveOptions, Quality, QualityRequest, WindowSize};
 pub use history::{HISTORY_S, WindowHistory};
 pub use playback::Playback;
-pub use quality::{Quality, QualityKnobs, QualityReason, QualityRequest, auto_quality};
-pub use window_size::{WindowSize, fit_to_monitor};
-
-use std::path::PathBuf;
+pub use quality::{QualityKnobs, QualityReason, auto_quality};
+pub use window_size::fit_to_monitor;
 
 use bevy::prelude::*;
 use bevy_egui::EguiPlugin;
@@ -44,21 +43,6 @@ use crate::replay::ReplayPlugin;
 use crate::scene::Scene;
 use crate::sim::{SimPlugin, SimSettings};
 use crate::vehicle::Car;
-
-/// How the window session was asked to run.
-#[derive(Resource, Debug, Clone, Default)]
-pub struct DriveOptions {
-    /// Save a PNG of the window at scene time `after_s` and exit.
-    pub screenshot: Option<PathBuf>,
-    /// When to take the screenshot: scene time when driving, timeline time in a replay (s).
-    pub after_s: f64,
-    /// Record from the start into this file (driving only).
-    pub record: Option<PathBuf>,
-    /// `--quality`: a level, or auto from the adapter.
-    pub quality: QualityRequest,
-    /// `--size`: the window's size; by default it fits the monitor it opens on.
-    pub size: WindowSize,
-}
 
 /// What the window does with the simulation.
 #[derive(Debug, Clone)]

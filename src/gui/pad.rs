@@ -6,8 +6,8 @@ use bevy::prelude::*;
 use super::WindowSet;
 use super::flat_material::FlatMaterial;
 use super::history::WindowHistory;
-use super::quality::Quality;
 use crate::vehicle::Car;
+use crate::window_options::Quality;
 
 /// Skid-pad circles, centred 60 m to the left of the start line (m).
 pub const SKIDPAD_CENTRE: Vec3 = Vec3::new(0.0, 0.0, -60.0);

@@ -9,13 +9,14 @@ use super::camera::CameraMode;
 use super::history::WindowHistory;
 use super::input::KEYS;
 use super::lever::lever_panel;
-use super::quality::{Quality, QualityReason};
+use super::quality::QualityReason;
 use super::view::View3d;
 use crate::analysis as metrics;
 use crate::sim::{CommandSource, Sample};
 use crate::sim::{SimClock, SimSettings, SimStatus};
 use crate::vehicle::Car;
 use crate::vehicle::DriveCommand;
+use crate::window_options::Quality;
 
 /// Seconds of history in the strip charts.
 const PLOT_WINDOW_S: f64 = 10.0;

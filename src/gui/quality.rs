@@ -13,18 +13,7 @@ use bevy::prelude::*;
 use bevy::render::renderer::RenderAdapterInfo;
 
 use super::WindowSet;
-
-/// How much the window draws; the visual plugins read it (a Resource, changed at run time).
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quality {
-    /// For software renderers: no shadows, no MSAA, no tonemapping, an unlit pad, the 3-D view
-    /// at half resolution, plots at 4 Hz with at most 200 points a line.
-    Low,
-    /// Shadows without MSAA, the 3-D view at three quarters resolution, plots at 10 Hz.
-    Medium,
-    /// Everything, at full resolution, plots every frame.
-    High,
-}
+use crate::window_options::{Quality, QualityRequest};
 
 /// What a quality level turns on; one place, so the level's meaning is read off one table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,27 +40,6 @@ pub struct QualityKnobs {
 }
 
 impl Quality {
-    /// All levels, in the order the G key cycles them.
-    pub const ALL: [Quality; 3] = [Quality::Low, Quality::Medium, Quality::High];
-
-    /// Its name, as `--quality` takes it and the HUD shows it.
-    pub fn label(self) -> &'static str {
-        match self {
-            Quality::Low => "low",
-            Quality::Medium => "medium",
-            Quality::High => "high",
-        }
-    }
-
-    /// The level the G key goes to next.
-    pub fn next(self) -> Self {
-        match self {
-            Quality::Low => Quality::Medium,
-            Quality::Medium => Quality::High,
-            Quality::High => Quality::Low,
-        }
-    }
-
     /// What this level draws.
     pub fn knobs(self) -> QualityKnobs {
         match self {
@@ -105,33 +73,6 @@ impl Quality {
                 max_plot_points: 600,
                 ui_shadows: true,
             },
-        }
-    }
-}
-
-/// `--quality`: a level, or `auto` (from the adapter).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum QualityRequest {
-    /// Low on a software rasterizer, High on anything else.
-    #[default]
-    Auto,
-    /// This level, whatever the adapter.
-    Fixed(Quality),
-}
-
-impl std::str::FromStr for QualityRequest {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.to_ascii_lowercase().as_str() {
-            "auto" => Ok(QualityRequest::Auto),
-            other => Quality::ALL
-                .into_iter()
-                .find(|q| q.label() == other)
-                .map(QualityRequest::Fixed)
-                .ok_or_else(|| {
-                    format!("{s:?} is not a quality (allowed: low, medium, high, auto)")
-                }),
         }
     }
 }

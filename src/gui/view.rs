@@ -14,7 +14,7 @@ use bevy_egui::{
 };
 
 use super::WindowSet;
-use super::quality::Quality;
+use crate::window_options::Quality;
 
 /// The texture the 3-D camera renders into and where egui shows it.
 #[derive(Resource, Debug)]

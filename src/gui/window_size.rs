@@ -5,13 +5,8 @@
 use bevy::prelude::*;
 use bevy::window::{Monitor, PrimaryMonitor, PrimaryWindow, WindowResolution};
 
-/// The size the window is designed for (logical pixels).
-pub const DESIGN_SIZE: UVec2 = UVec2::new(1600, 900);
-/// The size it opens at before the monitor is known, and the smallest a fit gives (the lever
-/// panel and the HUD need about this much).
-pub const MIN_SIZE: UVec2 = UVec2::new(640, 360);
-/// `--size` may not exceed this per side (pixels; a larger surface is refused by most drivers).
-pub const MAX_SIDE: u32 = 8192;
+use crate::window_options::{DESIGN_SIZE, MIN_SIZE, WindowSize};
+
 /// Share of the monitor's width and height a fitted window may take: room for a title bar, a
 /// task bar and the desktop's edges.
 const MONITOR_SHARE: Vec2 = Vec2::new(0.92, 0.88);
@@ -30,16 +25,6 @@ pub fn window_settled(settled: Res<WindowSettled>) -> bool {
     settled.0
 }
 
-/// `--size`: exactly this many physical pixels, or fitted to the monitor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WindowSize {
-    /// The design size, shrunk to fit the monitor with a margin.
-    #[default]
-    Fit,
-    /// This size (physical pixels), whatever the monitor.
-    Exact(UVec2),
-}
-
 impl WindowSize {
     /// The resolution the window opens at.
     pub fn initial(self) -> WindowResolution {
@@ -48,33 +33,6 @@ impl WindowSize {
             // fitted once winit has reported the monitor, a frame or two later
             WindowSize::Fit => WindowResolution::new(1024, 576),
         }
-    }
-}
-
-impl std::str::FromStr for WindowSize {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        let allowed = format!(
-            "allowed: WIDTHxHEIGHT in pixels, each from {} / {} to {MAX_SIDE}, e.g. 1280x720",
-            MIN_SIZE.x, MIN_SIZE.y
-        );
-        let (w, h) = s
-            .split_once(['x', 'X'])
-            .ok_or_else(|| format!("{s:?} is not a size ({allowed})"))?;
-        let side = |v: &str, name: &str, min: u32| -> Result<u32, String> {
-            let n: u32 = v.trim().parse().map_err(|_| {
-                format!("{s:?}: the {name} {v:?} is not a whole number ({allowed})")
-            })?;
-            if !(min..=MAX_SIDE).contains(&n) {
-                return Err(format!("{s:?}: the {name} {n} is out of range ({allowed})"));
-            }
-            Ok(n)
-        };
-        Ok(WindowSize::Exact(UVec2::new(
-            side(w, "width", MIN_SIZE.x)?,
-            side(h, "height", MIN_SIZE.y)?,
-        )))
     }
 }
 

@@ -3,7 +3,7 @@
 use super::read_replay;
 use crate::cli::Exit;
 use crate::cli::args::PlayArgs;
-use crate::cli::window::{check_window_args, open_window};
+use crate::cli::window::{Opening, check_window_args, open_window};
 
 /// Opens the window on the replay's first segment; the file is read (and refused if broken)
 /// before the display is looked for.
@@ -22,13 +22,17 @@ pub(super) fn run(args: &PlayArgs) -> Result<(), Exit> {
         )));
     }
     let scene = replay.segments[0].header.scene.clone();
-    let options = crate::gui::DriveOptions {
+    let options = crate::window_options::DriveOptions {
         screenshot: args.screenshot.clone(),
         after_s: args.after,
         record: None,
         quality: args.quality,
         size: args.size.unwrap_or_default(),
     };
-    let playback = crate::gui::Playback::new(replay, file.to_path_buf(), at_s);
-    open_window(scene, options, Some(playback))
+    let opening = Opening::Replay {
+        replay: Box::new(replay),
+        file: file.to_path_buf(),
+        at_s,
+    };
+    open_window(scene, options, opening)
 }

@@ -1,0 +1,46 @@
+//! tvdsim's headless engine: the car, the simulation plugin and its hook sets, scenes, replays,
+//! what a run means, and every command's work that needs no window (checks, the paper's studies,
+//! sweeps, the standard maneuvers, MCAP and PNG exports).
+//!
+//! It builds on Bevy without a renderer (`std`, `multi_threaded`, `bevy_log`: ECS, app, time,
+//! transforms) and `bevy_rapier3d` with `dim3` only; its normal dependency tree holds no wgpu,
+//! naga, winit, egui or bevy_render. The window (`tvdsim`'s `window` feature), the Python package
+//! and the FMUs sit on top of it and add the same [`sim::SimPlugin`].
+//!
+//! # The layer rule
+//!
+//! Imports point down only. Below this crate, Cargo holds it: the model crates re-exported here
+//! as [`files`], [`driveline`] and [`tire`] know nothing of Bevy, rapier or the engine. Inside it,
+//! a module may use the modules of the layers below its own, never one above (the test
+//! `layers_import_only_downward` reads the sources and holds this):
+//!
+//! | layer | modules | what it is |
+//! |---|---|---|
+//! | 0 | [`files`], [`driveline`], [`tire`] | the model crates: safe files, the driveline network, the tire |
+//! | 1 | [`plot`], [`mcap_export`] | plain writers: PNG plots, a run as MCAP bytes |
+//! | 2 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
+//! | 3 | [`scene`] | scene files: the schema a run is made of, loading and validation |
+//! | 4 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |
+//! | 5 | [`analysis`] | what a run means: circle fit, metrics, outcome, summary |
+//! | 6 | [`replay`] | recording, the replay file, re-simulation |
+//! | 7 | [`check`], [`study`], [`sweep`], [`maneuvers`] | scene expectations and JUnit; the paper's studies; design sweeps; the standard maneuvers' comparison |
+//!
+//! A feature that must run inside the physics tick (recording, a controller, a window view) joins
+//! one of [`sim::SimSystems`]' hook sets from its own plugin; sim never names another module's
+//! systems. Each module declares its submodules privately and re-exports what others may use.
+
+pub use tvdsim_driveline as driveline;
+pub use tvdsim_files as files;
+pub use tvdsim_tire as tire;
+
+pub mod analysis;
+pub mod check;
+pub mod maneuvers;
+pub mod mcap_export;
+pub mod plot;
+pub mod replay;
+pub mod scene;
+pub mod sim;
+pub mod study;
+pub mod sweep;
+pub mod vehicle;

@@ -1,0 +1,183 @@
+//! One exit code for bad input, 2, wherever it comes from: every command that reads a file, run
+//! as a user would (the real binary) on a missing, folder, empty, binary, wrong-format and
+//! oversized file, and on a scene whose tire file is missing, a folder or not a .tir. Each must
+//! exit 2 and name the file it could not use.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::bin;
+
+fn tvdsim(args: &[&str], dir: &Path) -> std::process::Output {
+    bin()
+        .args(args)
+        .current_dir(dir)
+        // No window may open: the window commands must refuse bad input before they need one.
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run tvdsim")
+}
+
+/// The bad files, by name, in a fresh folder.
+fn bad_files() -> (tempfile::TempDir, Vec<&'static str>) {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("folder")).unwrap();
+    std::fs::write(d.join("empty"), b"").unwrap();
+    std::fs::write(
+        d.join("binary"),
+        (0..=255u8).cycle().take(4096).collect::<Vec<_>>(),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("wrong_format.txt"),
+        "name = \"not ron\"\n[section]\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("oversized"), vec![b' '; (1 << 20) + 1]).unwrap();
+    // Scenes whose tire file cannot be used.
+    std::fs::write(d.join("tire_missing.ron"), "(tire: (file: \"nope.tir\"))").unwrap();
+    std::fs::write(d.join("tire_folder.ron"), "(tire: (file: \"folder\"))").unwrap();
+    std::fs::write(d.join("tire_not_tir.ron"), "(tire: (file: \"binary\"))").unwrap();
+    std::fs::write(d.join("tire_empty.ron"), "(tire: (file: \"empty\"))").unwrap();
+    let names = vec![
+        "missing",
+        "folder",
+        "empty",
+        "binary",
+        "wrong_format.txt",
+        "oversized",
+    ];
+    (dir, names)
+}
+
+fn assert_bad_input(args: &[&str], dir: &Path, name: &str) {
+    let out = tvdsim(args, dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "tvdsim {}: expected exit 2, stderr: {stderr}",
+        args.join(" ")
+    );
+    assert!(
+        stderr.contains(name),
+        "tvdsim {}: the message does not name {name}: {stderr}",
+        args.join(" ")
+    );
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+}
+
+#[test]
+fn every_scene_reading_command_exits_2_on_a_bad_scene_file_naming_it() {
+    let (dir, names) = bad_files();
+    let d = dir.path();
+    let tire_scenes = [
+        "tire_missing.ron",
+        "tire_folder.ron",
+        "tire_not_tir.ron",
+        "tire_empty.ron",
+    ];
+    for name in names.iter().chain(&tire_scenes) {
+        for cmd in [
+            &["run", "--out", "out", name][..],
+            &["check", name],
+            &["drive", name],
+        ] {
+            assert_bad_input(cmd, d, name);
+        }
+    }
+    // And the tire file's own name for the tire scenes.
+    for (scene, tire) in [
+        ("tire_missing.ron", "nope.tir"),
+        ("tire_folder.ron", "folder"),
+        ("tire_not_tir.ron", "binary"),
+    ] {
+        let out = tvdsim(&["run", "--out", "out", scene], d);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains("field tire.file") && stderr.contains(tire),
+            "{stderr}"
+        );
+    }
+    assert!(!d.join("out").exists(), "nothing ran, nothing was written");
+}
+
+#[test]
+fn every_replay_reading_command_exits_2_on_a_bad_replay_file_naming_it() {
+    let (dir, names) = bad_files();
+    let d = dir.path();
+    for name in &names {
+        for cmd in [
+            &["replay", "verify", name][..],
+            &["replay", "export", "--csv", "out/x.csv", name],
+            &["replay", name],
+        ] {
+            assert_bad_input(cmd, d, name);
+        }
+    }
+    assert!(!d.join("out").exists());
+}
+
+#[test]
+fn the_tire_sweep_merge_and_plot_commands_exit_2_on_bad_input_naming_it() {
+    let (dir, names) = bad_files();
+    let d = dir.path();
+    for name in &names {
+        assert_bad_input(&["tire", "--out", "out", name], d, name);
+        assert_bad_input(&["sweep", "--out", "out", name], d, name);
+        assert_bad_input(&["sweep", "--list", name], d, name);
+        assert_bad_input(&["sweep", "merge", "--out", "out/m", name], d, name);
+        assert_bad_input(
+            &["sweep", "plot", "--x", "a", "--value", "b", name],
+            d,
+            name,
+        );
+    }
+    // A sweep folder whose files are garbage.
+    let sweep = d.join("sweep_dir");
+    std::fs::create_dir(&sweep).unwrap();
+    std::fs::write(sweep.join("plan.json"), b"\xff\xfe garbage").unwrap();
+    std::fs::write(sweep.join("results.csv"), b"\xff\xfe garbage").unwrap();
+    assert_bad_input(
+        &["sweep", "merge", "--out", "out/m", "sweep_dir"],
+        d,
+        "sweep_dir",
+    );
+    assert_bad_input(
+        &["sweep", "plot", "--x", "a", "--value", "b", "sweep_dir"],
+        d,
+        "sweep_dir",
+    );
+}
+
+/// A plan whose base scene cannot be used is bad input of the plan, naming the scene file.
+#[test]
+fn a_sweep_plan_whose_base_scene_is_bad_exits_2_naming_the_scene() {
+    let (dir, _) = bad_files();
+    let d = dir.path();
+    for base in ["missing.ron", "binary", "tire_missing.ron", "folder"] {
+        let plan =
+            format!("Sweep(base: \"{base}\", parameters: [(path: \"duration_s\", values: [1.0])])");
+        std::fs::write(d.join("p.sweep.ron"), plan).unwrap();
+        assert_bad_input(&["sweep", "--list", "p.sweep.ron"], d, base);
+    }
+}
+
+/// A crafted replay (valid checksum) whose scene is hostile exits 2 like the scene file would.
+#[test]
+fn a_crafted_replay_with_a_hostile_scene_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped: PathBuf =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/replays/rav_step_steer.tvdr");
+    let mut replay = tvdsim::replay::Replay::read(&shipped).unwrap();
+    replay.segments[0].header.scene.duration_s = 1e12;
+    replay.write_new(&dir.path().join("crafted.tvdr")).unwrap();
+    let out = tvdsim(&["replay", "verify", "crafted.tvdr"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("crafted.tvdr") && stderr.contains("field duration_s"),
+        "{stderr}"
+    );
+}
