@@ -417,7 +417,7 @@ mod tests {
         let other: Vec<&String> = lean
             .iter()
             .filter(|s| {
-                !s.starts_with("tvdsim::")
+                !s.starts_with(concat!(env!("CARGO_CRATE_NAME"), "::"))
                     && !s.ends_with("apply_deferred")
                     && !KEPT.iter().any(|k| s.ends_with(k))
             })

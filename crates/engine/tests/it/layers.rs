@@ -131,7 +131,7 @@ fn layers_import_only_downward() {
             continue;
         };
         let text = std::fs::read_to_string(file).unwrap();
-        // `super::super::gui` from `src/sim/plugin.rs` climbs to the crate root and down again:
+        // `super::super::scene` from `src/sim/plugin.rs` climbs to the crate root and down again:
         // the same import. A chain of `super::` reaches the root once it is as long as the file's
         // module depth (inline modules only make it deeper, so this never flags too much).
         let depth = module_depth(&src, file);
@@ -170,7 +170,7 @@ fn layers_import_only_downward() {
     );
     // The check must have seen the graph it guards, not an empty tree.
     assert!(
-        seen.contains_key("sim -> vehicle") && seen.contains_key("gui -> sim"),
+        seen.contains_key("sim -> vehicle") && seen.contains_key("maneuvers -> sim"),
         "{seen:?}"
     );
 }
