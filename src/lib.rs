@@ -11,6 +11,8 @@
 //! Built with `--no-default-features`, tvdsim is headless: no renderer, window or egui is
 //! compiled, and the commands that need a window exit with code 2 and name the build that has it.
 
+#![warn(missing_docs)]
+
 pub use tvdsim_engine::{
     analysis, check, driveline, files, maneuvers, mcap_export, plot, replay, scene, sim, study,
     sweep, tire, vehicle,

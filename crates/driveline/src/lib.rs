@@ -10,6 +10,8 @@
 //! [`StepReport`]), friction ([`FrictionElement`]), the gearsets ([`Member`], [`RavRatios`]), the
 //! drivelines ([`DrivelineSpec`], [`Driveline`]) and Table 1's analysis ([`analyse_all`]).
 
+#![warn(missing_docs)]
+
 mod configs;
 mod friction;
 mod gearsets;

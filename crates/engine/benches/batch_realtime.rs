@@ -8,8 +8,8 @@
 mod warm;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use tvdsim::scene::{Scene, Schedule};
-use tvdsim::sim::{batch_headless_app, build_car, headless_app};
+use tvdsim_engine::scene::{Scene, Schedule};
+use tvdsim_engine::sim::{batch_headless_app, build_car, headless_app};
 use warm::Warm;
 
 /// The vehicle_realtime scene: 60 km/h on a 3 degree circle with a slipping B1 brake; car `i`

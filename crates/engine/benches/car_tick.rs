@@ -9,10 +9,10 @@
 use bevy::prelude::*;
 use bevy_rapier3d::prelude::Velocity;
 use criterion::{Criterion, criterion_group, criterion_main};
-use tvdsim::driveline::LinearLoad;
-use tvdsim::scene::{Scene, Schedule};
-use tvdsim::sim::{build_car, headless_app};
-use tvdsim::vehicle::{Car, DriveCommand, PadSurface, tires_and_driveline_step};
+use tvdsim_engine::driveline::LinearLoad;
+use tvdsim_engine::scene::{Scene, Schedule};
+use tvdsim_engine::sim::{build_car, headless_app};
+use tvdsim_engine::vehicle::{Car, DriveCommand, PadSurface, tires_and_driveline_step};
 
 fn bench_car_tick(c: &mut Criterion) {
     let mut scene = Scene {

@@ -1,14 +1,14 @@
 //! One solver step of each driveline, with a slipping actuator and tire-like wheel loads.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tvdsim::driveline::LinearLoad;
-use tvdsim::driveline::{DrivelineKind, DrivelineSpec};
+use tvdsim_engine::driveline::LinearLoad;
+use tvdsim_engine::driveline::{DrivelineKind, DrivelineSpec};
 
 fn bench_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("driveline_step");
     for kind in DrivelineKind::ALL {
         let mut d = DrivelineSpec::default_for(kind)
-            .build(tvdsim::driveline::PAPER_WHEEL_INERTIA_KGM2)
+            .build(tvdsim_engine::driveline::PAPER_WHEEL_INERTIA_KGM2)
             .unwrap();
         d.set_rolling_speed(50.0);
         d.set_actuator_force(0, 7200.0);

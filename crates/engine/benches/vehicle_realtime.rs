@@ -6,8 +6,8 @@
 mod warm;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tvdsim::scene::{Scene, Schedule};
-use tvdsim::sim::{build_car, headless_app};
+use tvdsim_engine::scene::{Scene, Schedule};
+use tvdsim_engine::sim::{build_car, headless_app};
 use warm::Warm;
 
 fn bench_vehicle(c: &mut Criterion) {

@@ -29,6 +29,8 @@
 //! one of [`sim::SimSystems`]' hook sets from its own plugin; sim never names another module's
 //! systems. Each module declares its submodules privately and re-exports what others may use.
 
+#![warn(missing_docs)]
+
 pub use tvdsim_driveline as driveline;
 pub use tvdsim_files as files;
 pub use tvdsim_tire as tire;

@@ -9,6 +9,8 @@
 //! Its API: [`MAX_TEXT_BYTES`] and [`read_text`] (capped text input), the safe file stems, and the
 //! atomic writers.
 
+#![warn(missing_docs)]
+
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};

@@ -24,6 +24,8 @@
 //! of `.tir` files), `serde` and `thiserror`, never Bevy or rapier (Cargo holds this). The modules
 //! are private; the `pub use` lines below are the whole API.
 
+#![warn(missing_docs)]
+
 mod coefficients;
 mod contact;
 mod curves;
