@@ -9,7 +9,9 @@ use crate::replay::Replay;
 use crate::scene::Scene;
 use crate::window_options::DriveOptions;
 
-/// What the window opens on.
+/// What the window opens on (read only by the window build's [`open_window`]; a headless build
+/// still parses and checks it, so both builds refuse the same bad input the same way).
+#[cfg_attr(not(feature = "window"), allow(dead_code))]
 pub(super) enum Opening {
     /// The user drives the scene.
     Drive,

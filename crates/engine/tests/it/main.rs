@@ -11,6 +11,7 @@ mod fuzz;
 mod fuzz_regressions;
 mod layers;
 mod maneuver_kinds;
+mod scene_docs;
 mod surface;
 mod sweep_plan;
 mod tir_files;
