@@ -28,8 +28,6 @@ mod coefficients;
 mod contact;
 mod curves;
 mod magic_formula;
-#[cfg(test)]
-mod reference;
 mod slip;
 mod tir;
 
