@@ -13,9 +13,18 @@ use crate::sim::{SimClock, SimSettings, SimStatus};
 /// Give up if no frame could be captured within this much wall time after it was requested.
 const CAPTURE_TIMEOUT: Duration = Duration::from_secs(120);
 
+/// Frames drawn after a run has ended before its last frame is captured. The HUD's line saying
+/// why the run ended first appears in the frame that sees the end, and egui lays out a glyph it
+/// has not drawn before into its font atlas in that frame while the texture reaches the GPU a
+/// frame later: captured at once, the new letters are blank ("r n o er: reac ed t e ...").
+/// Nothing moves once the run has ended, so waiting changes nothing else in the picture.
+const SETTLE_FRAMES: u32 = 3;
+
 #[derive(Resource, Default)]
 struct Capture {
     requested_at: Option<std::time::Instant>,
+    /// Frames still to draw before the last frame of an ended run is captured.
+    settling: Option<u32>,
     done: Option<Result<(), String>>,
 }
 
@@ -56,14 +65,22 @@ fn request_capture(
         // A drive whose run has ended (a stop reason, not a restart's hold) never reaches a later
         // --after: its time stands still, so waiting would keep the window open for ever.
         (None, None) if playback.is_none() && status.finished && !status.stop_reason.is_empty() => {
-            eprintln!(
-                "note: the run ended at t = {:.2} s ({}), before --after {} s: capturing its last frame",
-                settings.time_at(clock.tick),
-                status.stop_reason,
-                options.after_s
-            );
-            capture.requested_at = Some(std::time::Instant::now());
-            commands.spawn(Screenshot::primary_window());
+            match capture.settling {
+                None => {
+                    eprintln!(
+                        "note: the run ended at t = {:.2} s ({}), before --after {} s: capturing its last frame",
+                        settings.time_at(clock.tick),
+                        status.stop_reason,
+                        options.after_s
+                    );
+                    capture.settling = Some(SETTLE_FRAMES);
+                }
+                Some(0) => {
+                    capture.requested_at = Some(std::time::Instant::now());
+                    commands.spawn(Screenshot::primary_window());
+                }
+                Some(n) => capture.settling = Some(n - 1),
+            }
         }
         _ => {}
     }
