@@ -1,0 +1,196 @@
+//! Expanding a plan into its points: each assignment set into the block's base scene, the scene
+//! validated, and the point's CSV values and hash.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use serde_json::Value;
+
+use super::super::paths::{self, SceneProblem};
+use super::super::point::{ParameterValue, SweepPoint, scene_hash};
+use super::combine::Assignment;
+use super::{Block, Parameter, PlanError, SweepPlan};
+
+/// A value as the plan writes it.
+pub(super) fn show(v: &ParameterValue) -> String {
+    match v {
+        ParameterValue::Number(x) => x.to_string(),
+        ParameterValue::Text(s) => format!("{s:?}"),
+    }
+}
+
+/// Sets a parameter's value in a scene tree: a relative tire file is taken relative to the plan's
+/// folder, like a tire file of an inline base.
+pub(super) fn set_value(
+    tree: &mut Value,
+    p: &Parameter,
+    v: &ParameterValue,
+    dir: &Path,
+) -> Result<(), String> {
+    let json = match v {
+        ParameterValue::Number(x) => Value::Number(
+            serde_json::Number::from_f64(*x).ok_or_else(|| format!("{x} is not finite"))?,
+        ),
+        ParameterValue::Text(s)
+            if p.resolved.0 == ["tire", "file"] && Path::new(s).is_relative() =>
+        {
+            Value::String(dir.join(s).display().to_string())
+        }
+        ParameterValue::Text(s) => Value::String(s.clone()),
+    };
+    paths::set(tree, &p.resolved, json)
+}
+
+/// A scene tree's value as a CSV cell: a number, a text, or empty (no such field, or `None`).
+fn cell(v: Option<&Value>) -> ParameterValue {
+    match v {
+        Some(Value::Number(n)) => n.as_f64().map_or_else(
+            || ParameterValue::Text(n.to_string()),
+            ParameterValue::Number,
+        ),
+        Some(Value::String(s)) => ParameterValue::Text(s.clone()),
+        Some(Value::Null) | None => ParameterValue::Text(String::new()),
+        Some(other) => ParameterValue::Text(other.to_string()),
+    }
+}
+
+impl SweepPlan {
+    /// Expands the plan deterministically: the same plan file gives the same points (index,
+    /// values, scene, hash) on every machine. Each point's scene is validated like a scene
+    /// file (`crate::scene` validation) and an invalid one is a PlanError naming the point
+    /// index, the parameter and the value.
+    pub fn points(&self) -> Result<Vec<SweepPoint>, PlanError> {
+        let dir = self.path.parent().unwrap_or(Path::new(""));
+        let mut out = Vec::new();
+        let mut tires: HashMap<String, Result<(), String>> = HashMap::new();
+        for b in &self.blocks {
+            // Each column as the block's base has it.
+            let base_cells: Vec<ParameterValue> = self
+                .columns
+                .iter()
+                .map(|(w, _)| {
+                    cell(
+                        paths::resolve(&b.tree, w)
+                            .ok()
+                            .and_then(|r| paths::get(&b.tree, &r)),
+                    )
+                })
+                .collect();
+            for a in self.assignments(b)? {
+                let index = out.len();
+                let mut tree = b.tree.clone();
+                // The driveline's kind first: it resets the driveline's other fields.
+                let mut order: Vec<&(usize, ParameterValue)> = a.iter().collect();
+                order.sort_by_key(|(j, _)| !b.parameters[*j].resolved.is_driveline_kind());
+                for (j, v) in order {
+                    let p = &b.parameters[*j];
+                    set_value(&mut tree, p, v, dir).map_err(|e| {
+                        self.err(
+                            p.value_pos(v),
+                            &p.written,
+                            format!("point {index}: {} = {}: {e}", p.written, show(v)),
+                            String::new(),
+                        )
+                    })?;
+                }
+                let scene = match paths::to_valid_scene(&tree) {
+                    Ok(s) => s,
+                    Err(SceneProblem::Range { .. }) if self.skip_invalid => continue,
+                    Err(problem) => return Err(self.point_error(b, &a, index, problem)),
+                };
+                if let Some(f) = &scene.tire.file
+                    && scene.tire.file != b.base.tire.file
+                {
+                    let ok = tires.entry(f.clone()).or_insert_with(|| {
+                        scene
+                            .tire
+                            .coefficients()
+                            .map(|_| ())
+                            .map_err(|e| e.to_string())
+                    });
+                    if let Err(e) = ok {
+                        let (j, v) = a
+                            .iter()
+                            .find(|(j, _)| b.parameters[*j].resolved.0 == ["tire", "file"])
+                            .unwrap_or(&a[0]);
+                        let p = &b.parameters[*j];
+                        return Err(self.err(p.value_pos(v), &p.written, format!("point {index}: {} = {}: {e}", p.written, show(v)), "a readable MF-Tyre 5.x property file (.tir), relative to the plan file"));
+                    }
+                }
+                let mut values: Vec<(String, ParameterValue)> = self
+                    .columns
+                    .iter()
+                    .zip(&base_cells)
+                    .map(|((w, _), c)| (w.clone(), c.clone()))
+                    .collect();
+                for (j, v) in &a {
+                    values[b.parameters[*j].column].1 = v.clone();
+                }
+                out.push(SweepPoint {
+                    index,
+                    values,
+                    hash: scene_hash(&scene),
+                    scene,
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// The error for a point whose scene is not usable, at the parameter it is about.
+    fn point_error(
+        &self,
+        b: &Block,
+        a: &Assignment,
+        index: usize,
+        problem: SceneProblem,
+    ) -> PlanError {
+        let (field, message, allowed) = match problem {
+            SceneProblem::Type(m) => (String::new(), m, String::new()),
+            SceneProblem::Range {
+                field,
+                message,
+                allowed,
+            } => (field, message, allowed),
+        };
+        // The parameter the field is about: the same field, or one containing it or within it.
+        let (j, v) = a
+            .iter()
+            .find(|(j, _)| b.parameters[*j].resolved.dotted() == field)
+            .or_else(|| {
+                a.iter().find(|(j, _)| {
+                    let d = b.parameters[*j].resolved.dotted();
+                    !field.is_empty() && (field.starts_with(&d) || d.starts_with(&field))
+                })
+            })
+            .or_else(|| {
+                a.iter().rev().find(|(j, _)| {
+                    b.parameters[*j].resolved.0.first()
+                        == field.split('.').next().map(str::to_string).as_ref()
+                })
+            })
+            .unwrap_or(&a[0]);
+        let p = &b.parameters[*j];
+        let all = a
+            .iter()
+            .map(|(j, v)| format!("{} = {}", b.parameters[*j].written, show(v)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let about = if field.is_empty() {
+            String::new()
+        } else {
+            format!(", field {field}")
+        };
+        let at = p.value_pos(v);
+        self.err(
+            at,
+            &p.written,
+            format!("point {index} ({all}) is not a valid scene{about}: {message}"),
+            if allowed.is_empty() {
+                "skip_invalid: true leaves such points out".to_string()
+            } else {
+                allowed
+            },
+        )
+    }
+}
