@@ -130,6 +130,35 @@ struct LeverLayout {
     names: Vec<Rect>,
     /// Each node's speed-number box, in node order (see [`place_numbers`]).
     numbers: Vec<Rect>,
+    /// Each member's vertical line as a box one pixel wide, in node order (numbers keep clear).
+    member_lines: Vec<Rect>,
+    /// The torque arrows' boxes (numbers keep clear of them too).
+    #[cfg_attr(not(test), allow(dead_code))]
+    arrows: Vec<Rect>,
+}
+
+/// Half the width of the box a torque arrow's head needs (px).
+const ARROW_HALF_WIDTH_PX: f32 = 4.0;
+
+/// Each member's vertical line, from the top to the bottom of the plotting area, as a box one
+/// pixel wide.
+fn member_lines(dots: &[Pos2], inner: Rect) -> Vec<Rect> {
+    dots.iter()
+        .map(|p| {
+            Rect::from_min_max(
+                Pos2::new(p.x - 0.5, inner.top()),
+                Pos2::new(p.x + 0.5, inner.bottom()),
+            )
+        })
+        .collect()
+}
+
+/// An actuator's torque arrow from its dot, if it carries torque: it opposes the member's
+/// rotation, 1 px per 4 N m, at most 60 px.
+fn torque_arrow(n: &Node) -> Option<Vec2> {
+    let (_, torque) = n.actuator?;
+    (torque.abs() > 0.5)
+        .then(|| Vec2::new(0.0, (torque.abs() / 4.0).min(60.0) as f32 * n.speed.signum() as f32))
 }
 
 impl LeverLayout {
@@ -142,10 +171,11 @@ impl LeverLayout {
     }
 }
 
-/// Whether two boxes overlap, with [`LABEL_GAP_PX`] kept between them.
+/// Whether two boxes come closer than [`LABEL_GAP_PX`] (exactly that far apart is clear: a number
+/// at [`NUMBER_OFFSET_PX`] from its dot's centre keeps the gap to the dot and must fit there).
 fn collides(a: Rect, b: Rect) -> bool {
-    a.expand(LABEL_GAP_PX / 2.0)
-        .intersects(b.expand(LABEL_GAP_PX / 2.0))
+    let (a, b) = (a.expand(LABEL_GAP_PX / 2.0), b.expand(LABEL_GAP_PX / 2.0));
+    a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y
 }
 
 /// `r` moved (not resized) so it lies inside `area` where it fits; a box wider or taller than
@@ -204,9 +234,12 @@ fn place_names(xs: &[f32], sizes: &[Vec2], area: Rect) -> (Vec<Rect>, usize) {
 /// Greedy placement of the speed numbers beside their dots: in order of position, each number
 /// takes the first of these places that stays inside `area` and meets no dot and no number
 /// already placed: above right of its dot (the place a reader looks first), above left, below
-/// right, below left, then the same columns stepped up and down a line at a time. A number that
-/// ends up away from its dot gets a leader line. Returns the boxes in `dots`' order.
-fn place_numbers(dots: &[Pos2], sizes: &[Vec2], area: Rect) -> Vec<Rect> {
+/// right, below left, then the places of a grid (a line high, half a number wide) around them,
+/// nearest the dot first. A number that
+/// ends up away from its dot gets a leader line. `lines` are the boxes of what is drawn as a line
+/// (each member's vertical line, the actuators' torque arrows), which a number keeps clear of too:
+/// a line through a number hides its digits. Returns the boxes in `dots`' order.
+fn place_numbers(dots: &[Pos2], sizes: &[Vec2], lines: &[Rect], area: Rect) -> Vec<Rect> {
     let dot_box = |p: Pos2| Rect::from_center_size(p, Vec2::splat(2.0 * DOT_RADIUS_PX));
     let mut order: Vec<usize> = (0..dots.len()).collect();
     order.sort_by(|&a, &b| dots[a].x.total_cmp(&dots[b].x));
@@ -220,19 +253,27 @@ fn place_numbers(dots: &[Pos2], sizes: &[Vec2], area: Rect) -> Vec<Rect> {
             Rect::from_min_size(Pos2::new(p.x + o, p.y + o), s),
             Rect::from_min_size(Pos2::new(p.x - o - s.x, p.y + o), s),
         ];
+        // then every place on a grid of lines and half-number columns, nearest the dot first
         let steps = (area.height() / (s.y + LABEL_GAP_PX)).ceil() as i32;
-        let stepped = (1..=steps).flat_map(|k| {
-            let dy = k as f32 * (s.y + LABEL_GAP_PX);
-            [corners[0], corners[1]].into_iter().flat_map(move |c| {
-                [
-                    c.translate(Vec2::new(0.0, -dy)),
-                    c.translate(Vec2::new(0.0, dy)),
-                ]
+        let columns = (area.width() / (s.x / 2.0)).ceil() as i32;
+        let mut grid: Vec<Rect> = (-steps..=steps)
+            .flat_map(|k| {
+                let dy = k as f32 * (s.y + LABEL_GAP_PX);
+                (0..=columns).flat_map(move |j| {
+                    let dx = j as f32 * s.x / 2.0;
+                    [
+                        corners[0].translate(Vec2::new(dx, dy)),
+                        corners[1].translate(Vec2::new(-dx, dy)),
+                    ]
+                })
             })
-        });
+            .collect();
+        grid.sort_by(|a, b| a.distance_to_pos(p).total_cmp(&b.distance_to_pos(p)));
+        let stepped = grid.into_iter();
         let free = |r: &Rect| {
             area.contains_rect(*r)
                 && !dots.iter().any(|&d| collides(dot_box(d), *r))
+                && !lines.iter().any(|l| collides(*l, *r))
                 && !placed.iter().flatten().any(|q| collides(*q, *r))
         };
         let rect = corners
@@ -304,13 +345,24 @@ fn layout_lever(
         Pos2::new(edge.left(), title.bottom() + LABEL_GAP_PX),
         Pos2::new(edge.right(), names_top - LABEL_GAP_PX),
     );
-    let numbers = place_numbers(&dots, &number_sizes, number_area);
+    let member_lines = member_lines(&dots, inner);
+    let arrows: Vec<Rect> = nodes
+        .iter()
+        .zip(&dots)
+        .filter_map(|(n, &p)| {
+            torque_arrow(n).map(|v| Rect::from_two_pos(p, p + v).expand(ARROW_HALF_WIDTH_PX))
+        })
+        .collect();
+    let lines: Vec<Rect> = member_lines.iter().chain(&arrows).copied().collect();
+    let numbers = place_numbers(&dots, &number_sizes, &lines, number_area);
     LeverLayout {
         inner,
         title,
         dots,
         names,
         numbers,
+        member_lines,
+        arrows,
     }
 }
 
@@ -353,21 +405,23 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
     }
     let hover = ui.input(|i| i.pointer.hover_pos());
     let leader = Stroke::new(1.0, Color32::from_gray(110));
-    for (k, n) in nodes.iter().enumerate() {
-        let p = layout.dots[k];
+    // Every line and dot first, every text after, so no line is drawn over a label.
+    for line in &layout.member_lines {
         painter.line_segment(
-            [Pos2::new(p.x, inner.top()), Pos2::new(p.x, inner.bottom())],
+            [line.center_top(), line.center_bottom()],
             Stroke::new(1.0, Color32::from_gray(55)),
         );
+    }
+    for (k, n) in nodes.iter().enumerate() {
+        let p = layout.dots[k];
         let colour = n.actuator.map_or(Color32::WHITE, |(s, _)| state_colour(s));
         painter.circle_filled(p, DOT_RADIUS_PX, colour);
-        if let Some((_, torque)) = n.actuator
-            && torque.abs() > 0.5
-        {
-            // brake torque arrow, opposing the member's rotation, 1 px per 4 N m
-            let len = (torque.abs() / 4.0).min(60.0) as f32 * -(n.speed.signum() as f32);
-            painter.arrow(p, Vec2::new(0.0, -len), Stroke::new(2.0, colour));
+        if let Some(v) = torque_arrow(n) {
+            painter.arrow(p, v, Stroke::new(2.0, colour));
         }
+    }
+    for (k, n) in nodes.iter().enumerate() {
+        let p = layout.dots[k];
         // a name moved off its member (a lower row, or pushed in from the edge) hangs from the
         // member's line by a leader
         let name = layout.names[k];
@@ -664,6 +718,16 @@ mod tests {
                                     "{what}: '{}' at {a:?} overlaps '{}' at {b:?}",
                                     texts[i],
                                     texts[j]
+                                );
+                            }
+                        }
+                        // no line runs through a number
+                        for (k, number) in layout.numbers.iter().enumerate() {
+                            for line in layout.member_lines.iter().chain(&layout.arrows) {
+                                assert!(
+                                    !number.intersects(*line),
+                                    "{what}: a line at {line:?} runs through '{}' at {number:?}",
+                                    number_text(&nodes[k])
                                 );
                             }
                         }
