@@ -125,11 +125,11 @@ fn report_number(report: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("no {key:?} in {report}"))
 }
 
-/// The floor at Low on llvmpipe at 1280x720: half the 15 fps target, as issue 14 asks. On this
-/// 2-core machine, quiet (load 1.9), the window draws 20.4 fps there (49 ms a frame, p95 62 ms);
-/// with three other builds sharing the cores (load 7-10) it drew 6.7-12.8 fps; before issue 14's
-/// work 1.0-1.6 fps. A CI run, which has the machine to itself, passes with room to spare, and a
-/// change that makes the window unusable again fails.
+/// The floor at Low on llvmpipe at 1280x720: half the window's 15 fps target on a software
+/// renderer. On a quiet 2-core machine the window draws about 20 fps there (49 ms a frame, p95
+/// 62 ms); with three other builds sharing the cores it draws 7-13 fps. A CI run, which has the
+/// machine to itself, passes with room to spare, and a change that makes the window unusable
+/// (it drew 1-1.6 fps before its software-renderer work) fails.
 const MIN_FPS_LOW_1280X720: f64 = 7.5;
 
 #[test]

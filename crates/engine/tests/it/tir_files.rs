@@ -247,7 +247,7 @@ fn an_unknown_tyre_side_or_a_file_that_is_no_tir_is_refused() {
     );
 }
 
-/// Regression (issue 10): the scene's cornering-stiffness scale 1.8, the built-in tire's
+/// Regression: the scene's cornering-stiffness scale 1.8, the built-in tire's
 /// calibration, was multiplied onto every tire, so a user's .tir file was silently 1.8 times
 /// stiffer. A file is now used as it is; the built-in tire keeps its own (calibrated) LKY.
 #[test]

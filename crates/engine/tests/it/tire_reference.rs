@@ -76,7 +76,7 @@ fn built_in_lateral_force_is_linear_at_small_slip_angles() {
     assert!(secants.windows(2).all(|w| w[1] < w[0]), "{secants:?}");
 }
 
-/// Regression (issue 10): the calibration put LKY 1.8 on the built-in tire, 24 per radian of
+/// Regression: the calibration put LKY 1.8 on the built-in tire, 24 per radian of
 /// load at the rear's static load (0.42 per degree), a race tire's stiffness. The tire a scene
 /// uses now lies in the published band of its class at every static wheel load of the car.
 #[test]

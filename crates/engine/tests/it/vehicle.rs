@@ -276,7 +276,7 @@ fn mean(xs: impl Iterator<Item = f64>) -> f64 {
     sum / n as f64
 }
 
-/// Root cause (issue 10): the strut force acted along the body's up axis, so a body rolled by a
+/// Root cause: the strut force acted along the body's up axis, so a body rolled by a
 /// turn got a sideways push of about m g sin(roll) from its own springs (0.6 kN of 9.5 kN at
 /// 3 degrees of roll). In a steady turn the centripetal force m v r must come from the tires'
 /// ground-plane forces alone; with the old strut direction they fell short by about that push.
@@ -313,7 +313,7 @@ fn a_car_rolled_by_a_steady_turn_gets_no_lateral_force_from_its_springs() {
     );
 }
 
-/// Root cause (issue 10): a suspension ray that starts inside the pad (a hardpoint under the
+/// Root cause: a suspension ray that starts inside the pad (a hardpoint under the
 /// ground while the car tips over) hit at distance 0, and the bump stop then pushed that wheel
 /// with over 150 kN. Such a ray is now no contact at all: the body's collider carries the car.
 #[test]
