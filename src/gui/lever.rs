@@ -157,8 +157,12 @@ fn member_lines(dots: &[Pos2], inner: Rect) -> Vec<Rect> {
 /// rotation, 1 px per 4 N m, at most 60 px.
 fn torque_arrow(n: &Node) -> Option<Vec2> {
     let (_, torque) = n.actuator?;
-    (torque.abs() > 0.5)
-        .then(|| Vec2::new(0.0, (torque.abs() / 4.0).min(60.0) as f32 * n.speed.signum() as f32))
+    (torque.abs() > 0.5).then(|| {
+        Vec2::new(
+            0.0,
+            (torque.abs() / 4.0).min(60.0) as f32 * n.speed.signum() as f32,
+        )
+    })
 }
 
 impl LeverLayout {
