@@ -11,6 +11,10 @@ pub struct ParamError {
     pub value: String,
     /// What the model allows, in words.
     pub allowed: String,
+    /// What is wrong with the value when it is not simply outside the allowed range, in words
+    /// that follow the value (e.g. `is an empty extent: min must be below max`); `None`: it is
+    /// out of range.
+    pub problem: Option<String>,
 }
 
 impl ParamError {
@@ -20,17 +24,43 @@ impl ParamError {
             field: field.to_string(),
             value: value.to_string(),
             allowed: allowed.to_string(),
+            problem: None,
+        }
+    }
+
+    /// The same error, saying what is wrong with the value (words that follow it) where "out of
+    /// range" would not.
+    pub fn with_problem(self, problem: impl Into<String>) -> Self {
+        Self {
+            problem: Some(problem.into()),
+            ..self
+        }
+    }
+
+    /// The same error for the field as part of `prefix`: `anti_roll_bar_npm` under `front`
+    /// becomes `front.anti_roll_bar_npm`.
+    pub fn under(self, prefix: &str) -> Self {
+        Self {
+            field: format!("{prefix}.{}", self.field),
+            ..self
         }
     }
 }
 
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} = {} is not allowed (allowed: {})",
-            self.field, self.value, self.allowed
-        )
+        match &self.problem {
+            None => write!(
+                f,
+                "{} = {} is not allowed (allowed: {})",
+                self.field, self.value, self.allowed
+            ),
+            Some(problem) => write!(
+                f,
+                "{} = {} {problem} (allowed: {})",
+                self.field, self.value, self.allowed
+            ),
+        }
     }
 }
 

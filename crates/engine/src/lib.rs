@@ -35,6 +35,20 @@ pub use tvdsim_driveline as driveline;
 pub use tvdsim_files as files;
 pub use tvdsim_tire as tire;
 
+/// A field's dotted path below `root` and a reference to its value, both from the one field
+/// expression: `field!(s.vehicle.mass_kg)` is `("vehicle.mass_kg", &s.vehicle.mass_kg)` and
+/// `field!(self.front)` is `("front", &self.front)`, so the name in a validation error cannot
+/// drift from the field it is about. Used by each model's own `validate` and by the scene's.
+// Defined before the modules: a macro is in scope only after its definition.
+macro_rules! field {
+    ($root:ident . $first:ident $(. $rest:ident)*) => {
+        (
+            concat!(stringify!($first) $(, ".", stringify!($rest))*),
+            &$root.$first $(.$rest)*,
+        )
+    };
+}
+
 pub mod analysis;
 pub mod check;
 pub mod maneuvers;

@@ -1,5 +1,5 @@
 //! The tire a scene names: the built-in set or a `.tir` file, the MF 5.2 scaling factors a scene
-//! puts on top of it, and the warnings for a tire that does not fit the car.
+//! puts on top of it and their checks, and the warnings for a tire that does not fit the car.
 //!
 //! `tire: (file: "x.tir", scaling: (lky: 1.2, lmuy: 0.9))`: each factor written MULTIPLIES the
 //! set's own value of that factor (the file's `LKY`, the built-in set's [`BUILTIN_LKY`]); a factor
@@ -11,8 +11,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::schema::TireSpec;
+use crate::driveline::ParamError;
 use crate::tire::{MfCoefficients, TirError};
-use crate::vehicle::{CORNER_NAMES, VehicleParams, corners};
+use crate::vehicle::{CORNER_NAMES, VehicleParams, corners, range};
 
 /// The built-in tire's cornering-stiffness scaling factor LKY, one of the calibrated values
 /// (README, "Calibration").
@@ -110,7 +111,47 @@ scaling! {
     lsgal "LSGAL" Positive "lateral relaxation length";
 }
 
+impl TireScaling {
+    /// Checks every factor given against its rule (see the type's doc: > 0 where the force needs
+    /// the factor, >= 0 where 0 switches a term off); the first problem found, named by the
+    /// factor's field (`lky`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (field, key, value, rule) in self.entries() {
+            let Some(x) = value else { continue };
+            let (ok, allowed) = match rule {
+                FactorRange::Positive => (x > 0.0, "> 0"),
+                FactorRange::NonNegative => (x >= 0.0, ">= 0 (0 switches the term off)"),
+            };
+            range(
+                field,
+                x,
+                ok,
+                &format!("a factor {allowed} multiplying the tire's own {key}, or None (1)"),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl TireSpec {
+    /// Checks the scene's own numbers on the tire: the old `cornering_stiffness_scale` > 0 and
+    /// every [`TireScaling`] factor in its range; the first problem found, named below the tire
+    /// (`scaling.lky`). The file's coefficients are checked as the file is read
+    /// ([`MfCoefficients::from_tir_file`]), and how the tire fits the car by
+    /// [`tire_fit_warnings`].
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if let (name, &Some(x)) = field!(self.cornering_stiffness_scale) {
+            range(
+                name,
+                x,
+                x > 0.0,
+                "a factor > 0 on the tire's LKY (the old form of tire.scaling.lky), or None",
+            )?;
+        }
+        let (name, scaling) = field!(self.scaling);
+        scaling.validate().map_err(|e| e.under(name))
+    }
+
     /// The coefficient set the car uses: the file's (or the built-in set), the old
     /// `cornering_stiffness_scale` if the scene has it, then [`TireScaling`].
     ///
@@ -267,4 +308,41 @@ pub fn tire_fit_warnings(c: &MfCoefficients, v: &VehicleParams) -> Vec<TireFitWa
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tire checks its own numbers and names them below itself (the scene puts them at
+    /// `tire.`, see `scene::tests`).
+    #[test]
+    fn the_tire_spec_names_a_bad_factor_below_itself() {
+        assert_eq!(TireSpec::default().validate(), Ok(()));
+        let scaled = |scaling| TireSpec {
+            scaling,
+            ..TireSpec::default()
+        };
+        let e = scaled(TireScaling {
+            lky: Some(0.0),
+            ..TireScaling::default()
+        })
+        .validate()
+        .unwrap_err();
+        assert_eq!((e.field.as_str(), e.value.as_str()), ("scaling.lky", "0"));
+        // 0 switches a shift off
+        let off = TireScaling {
+            lhy: Some(0.0),
+            ..TireScaling::default()
+        };
+        assert_eq!(scaled(off).validate(), Ok(()));
+        let old = TireSpec {
+            cornering_stiffness_scale: Some(-1.0),
+            ..TireSpec::default()
+        };
+        assert_eq!(
+            old.validate().unwrap_err().field,
+            "cornering_stiffness_scale"
+        );
+    }
 }

@@ -1,11 +1,11 @@
 //! The car on the test pad: chassis (rapier rigid body), ray-cast suspension, Magic Formula tires,
 //! steering, aerodynamics, speed controller, and the driveline network turning the rear wheels.
 //!
-//! The pure models (no Bevy) are the parameters, geometry, steering, suspension, aero and speed
-//! controller; [`Car`] holds the per-car state as a component, [`DriveCommand`] is its input for a
-//! tick, and the physics-tick systems ([`suspension_rays`], [`tires_and_driveline`],
-//! [`apply_body_forces`], [`gate_body_shells`]) are what the simulation plugin schedules, in that
-//! order.
+//! The pure models (no Bevy) are the parameters (each checking its own ranges), geometry,
+//! steering, suspension, aero and speed controller; [`Car`] holds the per-car state as a
+//! component, [`DriveCommand`] is its input for a tick, and the physics-tick systems
+//! ([`suspension_rays`], [`tires_and_driveline`], [`apply_body_forces`], [`gate_body_shells`]) are
+//! what the simulation plugin schedules, in that order.
 
 mod aero;
 mod body_shell;
@@ -21,6 +21,7 @@ mod steering;
 mod surface;
 mod suspension;
 mod systems;
+mod validate;
 mod yaw_control;
 
 pub use body_shell::{BodyShell, KeepBodyShellsOn, PadOnly, SHELL_GATE_MARGIN_M, gate_body_shells};
@@ -39,6 +40,11 @@ pub use surface::{
 };
 pub use systems::{
     apply_body_forces, suspension_rays, tires_and_driveline, tires_and_driveline_step,
+};
+pub(crate) use validate::range;
+pub use validate::{
+    MAX_GYRATION_RADIUS_M, MAX_MASS_KG, MAX_SHAFT_INERTIA_KGM2, MAX_TRACK_M, MAX_WHEEL_RADIUS_M,
+    MAX_WHEELBASE_M,
 };
 pub use yaw_control::{
     Allocation, Authority, ControlInput, ControlMode, ControlSpec, ControlSpecError, ControlState,

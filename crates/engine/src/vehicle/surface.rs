@@ -56,6 +56,9 @@
 use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::validate::range;
+use crate::driveline::ParamError;
+
 /// The lowest free friction scale a scene may set: half of Wong's ice (0.1 of dry peak, 0.07
 /// sliding), about wet glare ice; below it the tyre model's friction-limited slips grow
 /// unphysically large.
@@ -90,6 +93,23 @@ impl Grip {
             Grip::Snow => 0.25,
             Grip::Ice => 0.1,
             Grip::Scale(s) => s,
+        }
+    }
+
+    /// A preset, or a free scale in [`MIN_FRICTION_SCALE`]..=[`MAX_FRICTION_SCALE`]; the error
+    /// names `field`.
+    fn validate(self, field: &str) -> Result<(), ParamError> {
+        match self {
+            Grip::Scale(x) => range(
+                field,
+                x,
+                (MIN_FRICTION_SCALE..=MAX_FRICTION_SCALE).contains(&x),
+                &format!(
+                    "Dry, Wet, Snow, Ice or Scale(s) with {MIN_FRICTION_SCALE} <= s <= \
+                     {MAX_FRICTION_SCALE} (the friction relative to dry asphalt)"
+                ),
+            ),
+            _ => Ok(()),
         }
     }
 }
@@ -176,6 +196,32 @@ impl SurfaceSpec {
     /// The friction scale at the ISO world point (x, y).
     pub fn friction_scale_at(&self, x_m: f64, y_m: f64) -> f64 {
         self.grip_at(x_m, y_m).scale()
+    }
+
+    /// Checks the surface: every free friction scale in
+    /// [`MIN_FRICTION_SCALE`]..=[`MAX_FRICTION_SCALE`], every region a non-empty rectangle; the
+    /// first problem found, its field named below the surface (`base`, `regions[1].y_m`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let (base, &grip) = field!(self.base);
+        grip.validate(base)?;
+        let regions = field!(self.regions).0;
+        for (k, r) in self.regions.iter().enumerate() {
+            let at = |f: &str| format!("{regions}[{k}].{f}");
+            for (name, &(lo, hi)) in [field!(r.x_m), field!(r.y_m)] {
+                if lo >= hi || lo.is_nan() || hi.is_nan() {
+                    return Err(ParamError::new(
+                        &at(name),
+                        format!("({lo}, {hi})"),
+                        "(min_m, max_m) with min_m < max_m (ISO world frame: x forward from the \
+                         start, y left)",
+                    )
+                    .with_problem("is an empty extent: min must be below max"));
+                }
+            }
+            let (name, &grip) = field!(r.grip);
+            grip.validate(&at(name))?;
+        }
+        Ok(())
     }
 }
 

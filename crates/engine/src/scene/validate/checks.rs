@@ -1,5 +1,5 @@
-//! The range checks every part of the validation uses: a number in its range, > 0 or >= 0, a
-//! (min, max) pair, a schedule's initial value and points.
+//! The range checks the scene's own parts use (the models check theirs in their own `validate`):
+//! a number in its range, a (min, max) pair, a schedule's initial value and points.
 
 use super::super::schema::Schedule;
 use super::FieldError;
@@ -19,14 +19,6 @@ pub(super) fn range(
             allowed,
         ))
     }
-}
-
-pub(super) fn positive(field: &str, v: f64) -> Result<(), FieldError> {
-    range(field, v, v > 0.0, "a finite number > 0")
-}
-
-pub(super) fn non_negative(field: &str, v: f64) -> Result<(), FieldError> {
-    range(field, v, v >= 0.0, "a finite number >= 0")
 }
 
 pub(super) fn min_max((field, v): (&str, &Option<(f64, f64)>)) -> Result<(), FieldError> {
