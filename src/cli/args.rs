@@ -39,8 +39,8 @@ pub(crate) enum Command {
     Drive(DriveArgs),
     /// Reproduce the reference paper's studies.
     Paper(PaperArgs),
-    /// A tyre's characteristic curves (Fy, Fx, friction ellipse, cornering stiffness) as PNG
-    /// and CSV: the built-in tyre, or a .tir file.
+    /// A tire's characteristic curves (Fy, Fx, friction ellipse, cornering stiffness) as PNG
+    /// and CSV: the built-in tire, or a .tir file.
     Tire(TireArgs),
     /// A design sweep: a plan's points on all cores or in shards on a cluster, merged into one
     /// results.csv; `merge` and `plot`.
@@ -243,11 +243,11 @@ pub(crate) struct PaperArgs {
     pub(crate) out: PathBuf,
 }
 
-// `tvdsim tire`: which tyre, at which loads, and where its files go.
+// `tvdsim tire`: which tire, at which loads, and where its files go.
 #[derive(Args, Debug)]
 pub(crate) struct TireArgs {
     /// An MF-Tyre property file (.tir); none shows the built-in 205/60R15 with the scaling
-    /// factors a scene without a tyre file uses.
+    /// factors a scene without a tire file uses.
     pub(crate) file: Option<PathBuf>,
     /// A wheel load in newtons (repeatable); default 0.5, 1, 1.5 and 2 times FNOMIN.
     #[arg(long = "load", allow_negative_numbers = true)]
@@ -255,7 +255,7 @@ pub(crate) struct TireArgs {
     /// Print one JSON object with the curves instead of the table.
     #[arg(long)]
     pub(crate) json: bool,
-    /// Folder for the CSV and PNG files (default out/tire/<tyre name>); files there with the
+    /// Folder for the CSV and PNG files (default out/tire/<tire name>); files there with the
     /// same names are replaced, and named as replaced.
     #[arg(long)]
     pub(crate) out: Option<PathBuf>,

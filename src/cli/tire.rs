@@ -1,5 +1,5 @@
 //! `tvdsim tire [FILE.tir] [--load N]... [--json] [--out DIR]`: the characteristic curves of a
-//! tyre (the built-in set, or a property file), as CSV and PNG in `--out`, and with `--json` one
+//! tire (the built-in set, or a property file), as CSV and PNG in `--out`, and with `--json` one
 //! object on stdout. The curves are [`crate::tire::tire_curves`], at zero camber.
 
 use std::path::{Path, PathBuf};
@@ -12,15 +12,15 @@ use super::output::{print_json, write_atomic};
 use crate::plot::{Panel, Series, save_panels};
 use crate::tire::{MfCoefficients, TireCurves, default_loads_n, nominal_load_n};
 
-/// Largest load accepted by `--load`, as a multiple of the tyre's nominal load: MF fits are made
+/// Largest load accepted by `--load`, as a multiple of the tire's nominal load: MF fits are made
 /// up to about 2-3 FNOMIN (the `FZMAX` of the PAC2002 files at hand), and beyond 5 FNOMIN the
 /// curves are extrapolation only.
 const MAX_LOAD_FACTOR: f64 = 5.0;
 
-/// The name shown for the built-in tyre (the stem of its shipped property file).
+/// The name shown for the built-in tire (the stem of its shipped property file).
 const BUILT_IN_NAME: &str = "pac2002_205_60R15";
 
-/// The tyre to show and its name: the file as it is (every scaling factor the file's own), or
+/// The tire to show and its name: the file as it is (every scaling factor the file's own), or
 /// the built-in set as a scene uses it.
 fn load_tire(file: Option<&Path>) -> Result<(String, MfCoefficients), Exit> {
     match file {
@@ -52,7 +52,7 @@ fn loads(args: &TireArgs, c: &MfCoefficients) -> Result<Vec<f64>, Exit> {
         if !(fz.is_finite() && fz > 0.0 && fz <= max) {
             return Err(Exit::Usage(format!(
                 "--load {fz}: a wheel load in newtons is needed, > 0 and at most {MAX_LOAD_FACTOR} \
-                 times this tyre's nominal load FNOMIN * LFZO ({max} N)"
+                 times this tire's nominal load FNOMIN * LFZO ({max} N)"
             )));
         }
     }

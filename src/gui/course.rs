@@ -45,15 +45,15 @@ fn draw_course(mut gizmos: Gizmos, telemetry: Res<Telemetry>) {
     let flat = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
     for cone in &course.cones {
         let down = trace.cones_down.iter().any(|c| c.id == cone.id);
-        let colour = if down {
+        let color = if down {
             Color::srgb(0.9, 0.05, 0.05)
         } else {
             Color::srgb(1.0, 0.45, 0.0)
         };
         let base = iso(cone.xy_m, LIFT_M);
-        gizmos.circle(Isometry3d::new(base, flat), CONE_RADIUS_M as f32, colour);
+        gizmos.circle(Isometry3d::new(base, flat), CONE_RADIUS_M as f32, color);
         // The cone's axis, so it shows from the chase camera too.
-        gizmos.line(base, base + Vec3::Y * 0.5, colour);
+        gizmos.line(base, base + Vec3::Y * 0.5, color);
     }
     // The lane edges, the lines the cones' inner faces sit on.
     for lane in &course.lanes {

@@ -1,11 +1,11 @@
 // egui's shader for bevy_egui 0.42, with its sRGB conversions moved from each pixel to each vertex.
 //
-// bevy_egui's own shader (render/egui.wgsl) converts every fragment's texture colour from linear
+// bevy_egui's own shader (render/egui.wgsl) converts every fragment's texture color from linear
 // to gamma and the product back to linear: six pow() a fragment, which llvmpipe evaluates in
-// software on every pixel egui covers (the whole window). Here the vertex colour is made linear
-// once per vertex and multiplied by the linear texture colour. For a pure power-law gamma,
+// software on every pixel egui covers (the whole window). Here the vertex color is made linear
+// once per vertex and multiplied by the linear texture color. For a pure power-law gamma,
 // linear(gamma(t) * c) = t * linear(c) exactly; with the sRGB curve the two differ only in its
-// linear toe (values under 0.04), and colours are interpolated across a triangle in linear rather
+// linear toe (values under 0.04), and colors are interpolated across a triangle in linear rather
 // than gamma space (visible only in the one-pixel feathering of edges).
 
 struct Transform {

@@ -1,4 +1,4 @@
-// One colour, nothing else: the pad at Low quality. Bevy's StandardMaterial runs its whole PBR
+// One color, nothing else: the pad at Low quality. Bevy's StandardMaterial runs its whole PBR
 // fragment path even when unlit (texture flags, fog, dithering, the post-lighting steps), which on
 // llvmpipe cost about 40 ms a frame over the pad's pixels at half render scale.
 #import bevy_pbr::forward_io::VertexOutput

@@ -3,7 +3,7 @@
 //! Ravigneaux lever: members at their lever positions (carrier 0, ring 1, large sun -i_sl, small
 //! sun +i_ss), each at its live speed; since every member's speed is `w_c + x (w_r - w_c)` the
 //! points lie on one straight line, drawn through them. Each member is tagged with its role (IN,
-//! W1, B1, B2) and each brake with its state colour and a torque arrow. Beside it the differential's
+//! W1, B1, B2) and each brake with its state color and a torque arrow. Beside it the differential's
 //! three-node lever (W1, carrier, W2).
 
 use bevy_egui::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
@@ -11,7 +11,7 @@ use bevy_egui::egui::{self, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, 
 use super::palette;
 use crate::driveline::{Driveline, DrivelineSpec, Member, RavConfig, RavRatios, SlipState};
 
-fn state_colour(s: SlipState) -> Color32 {
+fn state_color(s: SlipState) -> Color32 {
     palette::slip_state(s).egui()
 }
 
@@ -157,8 +157,12 @@ fn member_lines(dots: &[Pos2], inner: Rect) -> Vec<Rect> {
 /// rotation, 1 px per 4 N m, at most 60 px.
 fn torque_arrow(n: &Node) -> Option<Vec2> {
     let (_, torque) = n.actuator?;
-    (torque.abs() > 0.5)
-        .then(|| Vec2::new(0.0, (torque.abs() / 4.0).min(60.0) as f32 * n.speed.signum() as f32))
+    (torque.abs() > 0.5).then(|| {
+        Vec2::new(
+            0.0,
+            (torque.abs() / 4.0).min(60.0) as f32 * n.speed.signum() as f32,
+        )
+    })
 }
 
 impl LeverLayout {
@@ -414,10 +418,10 @@ fn draw_lever(ui: &mut egui::Ui, rect: Rect, title: &str, nodes: &[Node], lo: f6
     }
     for (k, n) in nodes.iter().enumerate() {
         let p = layout.dots[k];
-        let colour = n.actuator.map_or(Color32::WHITE, |(s, _)| state_colour(s));
-        painter.circle_filled(p, DOT_RADIUS_PX, colour);
+        let color = n.actuator.map_or(Color32::WHITE, |(s, _)| state_color(s));
+        painter.circle_filled(p, DOT_RADIUS_PX, color);
         if let Some(v) = torque_arrow(n) {
-            painter.arrow(p, v, Stroke::new(2.0, colour));
+            painter.arrow(p, v, Stroke::new(2.0, color));
         }
     }
     for (k, n) in nodes.iter().enumerate() {
@@ -612,7 +616,7 @@ pub fn lever_panel(ui: &mut egui::Ui, d: &Driveline) {
     for (a, act) in d.actuators.iter().enumerate() {
         if let Some(f) = d.actuator(a) {
             ui.colored_label(
-                state_colour(f.state),
+                state_color(f.state),
                 format!(
                     "{}: {} {:>7.1} N m, slip {:>7.2} rad/s, force {:>6.0} N",
                     act.name,

@@ -1,5 +1,5 @@
 //! The test pad: asphalt with a 10 m grid and 50 m distance lines, skid-pad circles of known radii,
-//! cones, a sky colour and a sun with shadows.
+//! cones, a sky color and a sun with shadows.
 
 use bevy::prelude::*;
 
@@ -134,7 +134,7 @@ fn lit_pad_material() -> StandardMaterial {
     }
 }
 
-/// The asphalt at Low, drawn flat in the colour the lit pad shows at High quality (measured from a
+/// The asphalt at Low, drawn flat in the color the lit pad shows at High quality (measured from a
 /// screenshot: about (119, 119, 125) of 255), so the pad looks the same at every quality.
 const UNLIT_PAD: Color = Color::srgb_u8(119, 119, 125);
 
@@ -256,7 +256,7 @@ mod tests {
     }
 
     #[test]
-    fn the_pad_is_one_flat_colour_at_low_lit_above_and_follows_a_live_switch() {
+    fn the_pad_is_one_flat_color_at_low_lit_above_and_follows_a_live_switch() {
         let mut app = pad_app(Quality::Low);
         assert_eq!(pad_materials(&mut app), (Some(UNLIT_PAD.into()), false));
         for (q, flat) in [

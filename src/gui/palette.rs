@@ -1,4 +1,4 @@
-//! The window's colours, defined once and converted for both painters: egui's [`Color32`] for the
+//! The window's colors, defined once and converted for both painters: egui's [`Color32`] for the
 //! panels and Bevy's [`Color`] for the 3-D scene, so a state looks the same on the car and in the
 //! lever diagram.
 
@@ -7,7 +7,7 @@ use bevy_egui::egui::Color32;
 
 use crate::driveline::SlipState;
 
-/// An sRGB colour, 8 bits a channel: the one definition both painters convert from.
+/// An sRGB color, 8 bits a channel: the one definition both painters convert from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
@@ -30,7 +30,7 @@ const SLIPPING: Rgb = Rgb(255, 140, 0);
 /// Stuck (holding without slip): red.
 const STUCK: Rgb = Rgb(230, 30, 30);
 
-/// The colour code of an actuator state, on the car's lamps and in the lever diagram alike.
+/// The color code of an actuator state, on the car's lamps and in the lever diagram alike.
 pub fn slip_state(state: SlipState) -> Rgb {
     match state {
         SlipState::Open => OPEN,

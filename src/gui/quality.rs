@@ -22,10 +22,10 @@ pub struct QualityKnobs {
     pub shadows: bool,
     /// Multisample anti-aliasing samples (1 = off).
     pub msaa_samples: u32,
-    /// Tonemapping and its deband dither (off: colours go out as rendered).
+    /// Tonemapping and its deband dither (off: colors go out as rendered).
     pub tonemapping: bool,
     /// The pad (most of the view's pixels) is lit by the PBR shader; off, it is drawn unlit in
-    /// its base colour, which on a flat pad under one sun looks nearly the same.
+    /// its base color, which on a flat pad under one sun looks nearly the same.
     pub lit_pad: bool,
     /// The 3-D view's pixels per window pixel, per side (1 = full resolution).
     pub render_scale: f32,

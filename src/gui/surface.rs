@@ -1,5 +1,5 @@
 //! The road surfaces on the pad: one flat quad per surface region (and one for the base when it is
-//! not dry asphalt), coloured by preset, laid just above the pad so they do not flicker against it
+//! not dry asphalt), colored by preset, laid just above the pad so they do not flicker against it
 //! (z-fighting) and below the grid lines, which stay visible over them.
 
 use bevy::prelude::*;
@@ -25,9 +25,9 @@ pub fn plugin(app: &mut App) {
     app.add_systems(Update, draw_surfaces.in_set(WindowSet::Views));
 }
 
-/// A preset's colour, legible against the dark asphalt and against each other: wet asphalt dark
+/// A preset's color, legible against the dark asphalt and against each other: wet asphalt dark
 /// blue, snow white, ice pale cyan, a free value from pale yellow (no grip) to asphalt (dry).
-fn colour(grip: Grip) -> (Color, f32) {
+fn color(grip: Grip) -> (Color, f32) {
     match grip {
         Grip::Dry => (Color::srgb(0.22, 0.22, 0.24), 0.95),
         Grip::Wet => (Color::srgb(0.12, 0.18, 0.34), 0.3),
@@ -87,7 +87,7 @@ fn draw_surfaces(
         commands.entity(e).despawn();
     }
     for (centre, size, height, grip) in quads(&surface.0) {
-        let (base_color, perceptual_roughness) = colour(grip);
+        let (base_color, perceptual_roughness) = color(grip);
         commands.spawn((
             SurfaceQuad,
             Mesh3d(meshes.add(Plane3d::default().mesh().size(size.x, size.y))),

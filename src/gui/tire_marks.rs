@@ -13,7 +13,7 @@
 //!
 //! **Drawing**: one mesh of [`MAX_SEGMENTS`] quads (a ring: the oldest mark gives way to the
 //! newest), rewritten in place only when a mark is laid or the fade steps, with an unlit
-//! vertex-coloured blended material. One draw call whatever the number of marks; gizmo lines
+//! vertex-colored blended material. One draw call whatever the number of marks; gizmo lines
 //! would be one pixel wide, not a tire's width, and rebuilt every frame.
 
 use std::collections::HashMap;

@@ -44,7 +44,7 @@ pub fn plugin(app: &mut App) {
                 .chain()
                 .in_set(WindowSet::Pose),
         )
-        .add_systems(Update, (colour_lamps, draw_forces).in_set(WindowSet::Views));
+        .add_systems(Update, (color_lamps, draw_forces).in_set(WindowSet::Views));
 }
 
 /// Everything drawn for one car.
@@ -67,7 +67,7 @@ fn dress_car(
         *poses = TickPoses::default();
         let dims = body::BodyDims::of(&car.params);
         let body = meshes.add(body::body_mesh(&dims));
-        // white: the body's colours are its vertices' (paint, glass, underside)
+        // white: the body's colors are its vertices' (paint, glass, underside)
         let paint = materials.add(StandardMaterial {
             base_color: Color::WHITE,
             perceptual_roughness: 0.5,
@@ -143,8 +143,8 @@ impl WheelParts {
         let rim = meshes.add(Cylinder::new(radius * 0.68, 0.01).mesh().resolution(16));
         let hub = meshes.add(Cylinder::new(radius * 0.18, 0.03).mesh().resolution(8));
         let spoke = meshes.add(Cuboid::new(radius * 0.12, 0.02, radius * 0.62));
-        let matte = |colour: Color| StandardMaterial {
-            base_color: colour,
+        let matte = |color: Color| StandardMaterial {
+            base_color: color,
             perceptual_roughness: 0.8,
             ..default()
         };
@@ -236,7 +236,7 @@ fn place_wheels(
     }
 }
 
-fn colour_lamps(
+fn color_lamps(
     cars: Query<&Car>,
     lamps: Query<(&ActuatorLamp, &MeshMaterial3d<StandardMaterial>)>,
     mut materials: ResMut<Assets<StandardMaterial>>,
@@ -250,9 +250,9 @@ fn colour_lamps(
             .actuator(lamp.0)
             .map_or(SlipState::Open, |f| f.state);
         if let Some(mut m) = materials.get_mut(&mat.0) {
-            let colour = palette::slip_state(state).bevy();
-            m.base_color = colour;
-            m.emissive = colour.to_linear() * 0.6;
+            let color = palette::slip_state(state).bevy();
+            m.base_color = color;
+            m.emissive = color.to_linear() * 0.6;
         }
     }
 }

@@ -547,7 +547,7 @@ fn tire_json_cornering_stiffness_rises_with_load_then_saturates() {
         "not saturating: {per_n:?}"
     );
     assert!(per_n[6] < 0.0, "{c:?}");
-    // Per unit load the built-in tyre as a scene uses it: 20.7 per radian at 4 kN, which is the
+    // Per unit load the built-in tire as a scene uses it: 20.7 per radian at 4 kN, which is the
     // book set's 11.5 times the scene's LKY.
     let scaling = &v["scaling"];
     let lky = scaling["LKY"].as_f64().unwrap();

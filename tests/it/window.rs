@@ -173,7 +173,7 @@ fn the_window_renders_the_pad_the_car_and_the_lever_panel_at_low_quality_fast_en
     let sky = p.share((0.40, 0.52), (0.0, 0.03), |r, g, b| {
         b > 180 && b > r + 40 && g > r
     });
-    // pad: grey asphalt at the bottom right of the view (at Low unlit, in the lit pad's colour)
+    // pad: grey asphalt at the bottom right of the view (at Low unlit, in the lit pad's color)
     let pad = p.share((0.75, 1.0), (0.75, 0.95), |r, g, b| {
         r.abs_diff(g) < 12 && g.abs_diff(b) < 12 && (60..200).contains(&r)
     });
@@ -198,7 +198,7 @@ fn the_window_renders_the_pad_the_car_and_the_lever_panel_at_low_quality_fast_en
     assert!(lever > 0.001, "lever line {lever}");
 }
 
-/// The lane change in the window: the driver's target path (magenta, a colour nothing else on the
+/// The lane change in the window: the driver's target path (magenta, a color nothing else on the
 /// pad has) runs ahead of the car through the course, whose cones stand beside it.
 #[test]
 fn the_window_draws_the_lane_changes_path_and_cones() {

@@ -31,7 +31,7 @@ pub struct Panel {
     pub x_label: String,
     /// Vertical axis label (name and unit).
     pub y_label: String,
-    /// The lines, coloured in order from a fixed palette.
+    /// The lines, colored in order from a fixed palette.
     pub series: Vec<Series>,
     /// Same scale on both axes (trajectories).
     pub equal_axes: bool,
@@ -158,8 +158,8 @@ pub fn save_panels(
     Ok(())
 }
 
-/// A heatmap: a value over a grid of (x, y) points, each cell coloured by its value on a
-/// blue-to-yellow scale (the end points of matplotlib's viridis), with a colour bar.
+/// A heatmap: a value over a grid of (x, y) points, each cell colored by its value on a
+/// blue-to-yellow scale (the end points of matplotlib's viridis), with a color bar.
 pub struct Heatmap {
     /// Caption above the chart.
     pub title: String,
@@ -167,7 +167,7 @@ pub struct Heatmap {
     pub x_label: String,
     /// Vertical axis label.
     pub y_label: String,
-    /// The colour bar's label.
+    /// The color bar's label.
     pub value_label: String,
     /// (x, y, value); non-finite values are drawn grey.
     pub cells: Vec<(f64, f64, f64)>,
@@ -181,8 +181,8 @@ fn grid_axis(values: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
-/// Viridis-like colour at `t` in [0, 1]: dark blue through teal and green to yellow.
-fn colour_scale(t: f64) -> RGBColor {
+/// Viridis-like color at `t` in [0, 1]: dark blue through teal and green to yellow.
+fn color_scale(t: f64) -> RGBColor {
     const STOPS: [(f64, (u8, u8, u8)); 5] = [
         (0.0, (68, 1, 84)),
         (0.25, (59, 82, 139)),
@@ -251,17 +251,17 @@ pub fn save_heatmap(path: &Path, map: &Heatmap, size: (u32, u32)) -> anyhow::Res
     chart.draw_series(map.cells.iter().filter_map(|&(x, y, v)| {
         let i = xs.iter().position(|&a| a == x)?;
         let j = ys.iter().position(|&b| b == y)?;
-        let colour = if v.is_finite() {
-            colour_scale(t_of(v))
+        let color = if v.is_finite() {
+            color_scale(t_of(v))
         } else {
             RGBColor(200, 200, 200)
         };
         Some(Rectangle::new(
             [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
-            colour.filled(),
+            color.filled(),
         ))
     }))?;
-    // The colour bar: the scale from the lowest value (bottom) to the highest (top).
+    // The color bar: the scale from the lowest value (bottom) to the highest (top).
     let mut bar = ChartBuilder::on(&bar_area)
         .caption(&map.value_label, ("sans-serif", 14))
         .margin(10)
@@ -277,7 +277,7 @@ pub fn save_heatmap(path: &Path, map: &Heatmap, size: (u32, u32)) -> anyhow::Res
     bar.draw_series((0..steps).map(|k| {
         let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
         let (va, vb) = (lo + (hi - lo) * a, lo + (hi - lo) * b);
-        Rectangle::new([(0.0, va), (1.0, vb)], colour_scale(a).filled())
+        Rectangle::new([(0.0, va), (1.0, vb)], color_scale(a).filled())
     }))?;
     root.present()?;
     Ok(())

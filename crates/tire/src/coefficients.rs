@@ -7,10 +7,10 @@
 //!
 //! # Where the default numbers come from
 //!
-//! [`MfCoefficients::default`] is the 205/60R15 91V passenger-car tyre at 2.2 bar of
+//! [`MfCoefficients::default`] is the 205/60R15 91V passenger-car tire at 2.2 bar of
 //! H. B. Pacejka, *Tyre and Vehicle Dynamics*, 2nd ed. (Butterworth-Heinemann, 2006),
 //! Appendix 3, Table A3.1 (ISO sign convention: `PDY1` and `PKY1` negative). It is the
-//! published set closest to the tyre we need (unloaded radius 313 mm, section width 205 mm,
+//! published set closest to the tire we need (unloaded radius 313 mm, section width 205 mm,
 //! against the 310 mm / 210 mm we want). I could not read the book itself; the numbers were
 //! taken from two independent public transcriptions of that table, which agree on every value:
 //!
@@ -31,7 +31,7 @@
 //! (commit `420fac5336b827090c9704d3e491d8e6780ad470`, a PAC2002 245/40R18 file; the same
 //! values are in MSC Adams' PAC2002 235/60R16 example). They are normalised by `R0` and `FNOMIN`,
 //! which is why they can be carried over; at `FNOMIN` they give sigma_kappa = 0.74 m and
-//! sigma_alpha = 0.54 m for this tyre. The table gives no `VERTICAL_STIFFNESS` either, so it is
+//! sigma_alpha = 0.54 m for this tire. The table gives no `VERTICAL_STIFFNESS` either, so it is
 //! `None`.
 //!
 //! The book's 2006 formulation differs from MF 5.2 only in camber terms (it has `PKY4..PKY7`
@@ -41,7 +41,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Coefficients of a Magic Formula 5.2 tyre, named after the `.tir` keys.
+/// Coefficients of a Magic Formula 5.2 tire, named after the `.tir` keys.
 ///
 /// Missing scaling factors mean 1; see [`MfCoefficients::from_tir_str`] for which keys a file
 /// must contain.
@@ -53,7 +53,7 @@ pub struct MfCoefficients {
     pub longvl_mps: Option<f64>,
 
     // [DIMENSION]
-    /// `UNLOADED_RADIUS`: free tyre radius R0, m.
+    /// `UNLOADED_RADIUS`: free tire radius R0, m.
     pub unloaded_radius_m: f64,
     /// `WIDTH`: nominal section width, m (informational).
     pub width_m: Option<f64>,
@@ -72,8 +72,10 @@ pub struct MfCoefficients {
 
     // [MODEL]
     /// `TYRESIDE`: the side of the car the property file describes. The coefficients are always
-    /// those of a LEFT tire: a RIGHT file is mirrored when it is read (see [`TyreSide`]).
-    pub tyre_side: TyreSide,
+    /// those of a LEFT tire: a RIGHT file is mirrored when it is read (see [`TireSide`]).
+    /// Serialized as `tire_side`; the field's old name `tyre_side` is still read.
+    #[serde(alias = "tyre_side")]
+    pub tire_side: TireSide,
 
     // [SCALING_COEFFICIENTS]
     /// `LFZO`: scale of the nominal load.
@@ -112,7 +114,7 @@ pub struct MfCoefficients {
     pub lsgkp: f64,
     /// `LSGAL`: scale of the lateral relaxation length sigma_alpha (MF 5.2 transient).
     pub lsgal: f64,
-    /// `VXLOW`: speed below which MF-Tyre treats the tyre as slow, m/s (here: where the
+    /// `VXLOW`: speed below which MF-Tyre treats the tire as slow, m/s (here: where the
     /// low-speed damping, wind-up cap and shift fade of the slip model, `tire::slip`, act);
     /// `None` means the default `slip::DEFAULT_VXLOW_MPS` (1 m/s).
     pub vxlow_mps: Option<f64>,
@@ -243,10 +245,10 @@ pub struct MfCoefficients {
 /// The vehicle evaluates every tire as a LEFT one and mirrors the right-hand corners (it feeds
 /// them mirrored slip and maps the forces back), so a set of coefficients here always describes
 /// a left tire. A file that describes a RIGHT tire is turned into its mirror image when it is
-/// read ([`MfCoefficients::mirror_side`]); `tyre_side` keeps what the file said, so the writer
+/// read ([`MfCoefficients::mirror_side`]); `tire_side` keeps what the file said, so the writer
 /// can give the file back as it came.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum TyreSide {
+pub enum TireSide {
     /// `TYRESIDE = 'LEFT'`, also `'UNKNOWN'` and no `TYRESIDE` at all (MF-Tool writes
     /// `'UNKNOWN'`; Chrono's `ChPac02Tire` reads it as left, and so does this reader).
     #[default]
@@ -267,7 +269,7 @@ impl Default for MfCoefficients {
             vertical_stiffness_npm: None,
             fzmin_n: None,
             fzmax_n: None,
-            tyre_side: TyreSide::Left,
+            tire_side: TireSide::Left,
 
             lfzo: 1.0,
             lcx: 1.0,
@@ -417,5 +419,21 @@ mod tests {
         assert!((sigma_alpha_m - expected_alpha).abs() < 1e-12);
         assert!((sigma_kappa_m - 0.7405).abs() < 1e-4);
         assert!((sigma_alpha_m - 0.5396).abs() < 1e-4);
+    }
+
+    #[test]
+    fn the_side_is_written_as_tire_side_and_its_old_name_still_read() {
+        let right = MfCoefficients {
+            tire_side: TireSide::Right,
+            ..MfCoefficients::default()
+        };
+        let json = serde_json::to_value(&right).unwrap();
+        assert_eq!(json["tire_side"], "Right");
+        assert!(json.get("tyre_side").is_none());
+        let mut old = json.clone();
+        let side = old.as_object_mut().unwrap().remove("tire_side").unwrap();
+        old["tyre_side"] = side;
+        let back: MfCoefficients = serde_json::from_value(old).unwrap();
+        assert_eq!(back, right);
     }
 }

@@ -1,4 +1,4 @@
-//! Tyre contact forces for the simulator: the transient slip model of [`super::slip`] feeding
+//! Tire contact forces for the simulator: the transient slip model of [`super::slip`] feeding
 //! the Magic Formula of [`super::magic_formula`], one wheel per call.
 //!
 //! Conventions of this API (all in the wheel's own frame, x forward along the wheel heading,
@@ -37,22 +37,22 @@ pub struct ContactInput {
     /// Effective rolling radius Re, m (Vsx = vx - omega * Re).
     pub effective_radius_m: f64,
     /// Inclination (camber) angle gamma of the wheel plane against the road normal, rad, in the
-    /// tyre's own ISO frame (ISO 8855 / TYDEX W-axis, the frame of MF-Tyre property files: x
+    /// tire's own ISO frame (ISO 8855 / TYDEX W-axis, the frame of MF-Tyre property files: x
     /// forward, y left, z up). gamma is the rotation of the wheel about its x axis, so by the
-    /// right-hand rule **gamma > 0 when the top of the wheel leans to the tyre's right** (seen
+    /// right-hand rule **gamma > 0 when the top of the wheel leans to the tire's right** (seen
     /// from behind): the wheel's own up axis turns from +z towards -y. The Magic Formula's camber
     /// thrust then pushes towards the lean (`PVY3 < 0` in ISO-signed sets such as the default:
     /// Fy < 0 at gamma > 0).
     ///
-    /// For a left-hand tyre this is minus the vehicle camber of SAE J670 / ISO 8855's "camber
-    /// angle" (top leaning *outwards* positive). A right-hand tyre evaluated in the mirrored
-    /// (left-tyre) frame, where `vy` and `fy` change sign, needs its camber negated too: the
+    /// For a left-hand tire this is minus the vehicle camber of SAE J670 / ISO 8855's "camber
+    /// angle" (top leaning *outwards* positive). A right-hand tire evaluated in the mirrored
+    /// (left-tire) frame, where `vy` and `fy` change sign, needs its camber negated too: the
     /// mirror y -> -y turns a lean to the right into a lean to the left. So in the mirrored frame
     /// every wheel gets `camber_rad = -(vehicle camber, top outwards positive)`. 0 = upright.
     #[serde(default)]
     pub camber_rad: f64,
     /// The road's friction scale at this contact, relative to the surface the property file was
-    /// measured on (1 = that surface, e.g. dry asphalt). It multiplies the tyre's own friction
+    /// measured on (1 = that surface, e.g. dry asphalt). It multiplies the tire's own friction
     /// scaling factors LMUX and LMUY, as MF-Tyre's user manual and Pacejka (*Tyre and Vehicle
     /// Dynamics*, 2nd ed., sec. 4.3.2) use them for a change of road: the peaks `Dx`, `Dy` and
     /// the vertical shifts `SVx`, `SVy` scale with it; the slip stiffnesses `Kx`, `Ky` do not
@@ -103,7 +103,7 @@ pub struct ContactForces {
     pub dfx_domega: f64,
 }
 
-/// A Magic Formula 5.2 tyre with transient slip.
+/// A Magic Formula 5.2 tire with transient slip.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct TireModel {
     /// The MF 5.2 coefficients (the contents of a .tir property file).
@@ -111,7 +111,7 @@ pub struct TireModel {
 }
 
 impl TireModel {
-    /// A tyre with these coefficients.
+    /// A tire with these coefficients.
     pub fn new(coefficients: MfCoefficients) -> Self {
         Self { coefficients }
     }
@@ -619,7 +619,7 @@ mod tests {
                 assert_eq!((f.fx_n, f.fy_n, f.kappa, f.alpha_rad), (0.0, 0.0, 0.0, 0.0));
             }
             assert_eq!(state, TireState::default());
-            // A deflected tyre on a held wheel keeps its (static friction) force; nothing grows.
+            // A deflected tire on a held wheel keeps its (static friction) force; nothing grows.
             let mut state = TireState {
                 deflection_x_m: 0.004,
                 deflection_y_m: -0.004,
@@ -633,10 +633,10 @@ mod tests {
         }
     }
 
-    /// Quarter car at rest: a wheel (J, Re) on a corner mass, both free, the tyre starting wound
+    /// Quarter car at rest: a wheel (J, Re) on a corner mass, both free, the tire starting wound
     /// up. The wheel is integrated implicitly through `dfx_domega` (as the driveline will), the
     /// mass explicitly. Returns the wound-up force `(fx, fy)` and per step `(fx, fy, u, v)`.
-    fn settle_from_wound_up_tyre(dt: f64) -> ((f64, f64), Vec<[f64; 4]>) {
+    fn settle_from_wound_up_tire(dt: f64) -> ((f64, f64), Vec<[f64; 4]>) {
         let m = model();
         let (j, mass) = (1.2, 400.0);
         let (mut vx, mut vy, mut omega) = (0.0, 0.0, 0.0);
@@ -668,9 +668,9 @@ mod tests {
     }
 
     #[test]
-    fn wound_up_tyre_at_standstill_settles_without_oscillation() {
+    fn wound_up_tire_at_standstill_settles_without_oscillation() {
         for dt in [1e-3, 1e-2] {
-            let ((fx0, fy0), trace) = settle_from_wound_up_tyre(dt);
+            let ((fx0, fy0), trace) = settle_from_wound_up_tire(dt);
             // 6 mm of carcass deflection each way: about 700 N and 550 N.
             assert!(fx0 > 600.0 && fy0 > 450.0, "wound-up {fx0} {fy0}");
             let col = |i: usize| trace.iter().map(move |r| r[i]);
@@ -741,7 +741,7 @@ mod tests {
     #[test]
     fn force_lets_go_quickly_after_wheelspin_below_vxlow() {
         // Below VXLOW the wind-up cap holds the stored slip near the friction limit (at a quarter
-        // of VXLOW, w = 0.85: 0.066 instead of the kinematic 1), so the tyre stops pushing within
+        // of VXLOW, w = 0.85: 0.066 instead of the kinematic 1), so the tire stops pushing within
         // tens of milliseconds. (The earlier version of this test ran at 5 m/s, where MF 5.2 now
         // applies unchanged: see the next test. Its bound on the kinematic slip the wheel is
         // driven to is left out here: at 0.25 m/s of road speed any wheel oscillation is a large
@@ -763,7 +763,7 @@ mod tests {
     fn above_vxlow_wheelspin_winds_up_the_full_mf52_slip() {
         // MF 5.2's relaxation length does not shrink with slip, so at 5 m/s a wheel spinning at
         // twice the road speed stores sigma_kappa * kappa = 0.74 m, and after the drive is cut the
-        // tyre keeps pushing while that unwinds (the earlier, slope-dependent model let go within
+        // tire keeps pushing while that unwinds (the earlier, slope-dependent model let go within
         // 60 ms; this one takes longer: that is MF 5.2's behaviour, documented in `slip`).
         let m = model();
         let (sk, _) = m.relaxation_lengths_m(4000.0);
@@ -850,9 +850,9 @@ mod tests {
 
     #[test]
     fn camber_reaches_the_magic_formula_and_thrusts_towards_the_lean() {
-        // Rolling straight at 20 m/s, no slip, the wheel top leaning 3 deg to the tyre's right
+        // Rolling straight at 20 m/s, no slip, the wheel top leaning 3 deg to the tire's right
         // (gamma > 0, ISO): after the transient the forces are the Magic Formula's at that camber,
-        // and the camber thrust points right (Fy below the upright tyre's). PVY3 = -0.532 gives
+        // and the camber thrust points right (Fy below the upright tire's). PVY3 = -0.532 gives
         // about PVY3 * Fz * gamma = -111 N of it at Fz0 (plus the PHY3/PKY3/PEY4 terms).
         let m = model();
         let gamma = 3f64.to_radians();
@@ -870,7 +870,7 @@ mod tests {
             thrust < -80.0 && thrust > -140.0,
             "camber thrust {thrust} N"
         );
-        // Zero camber is the upright tyre exactly.
+        // Zero camber is the upright tire exactly.
         let f00 = m.predict(&TireState::default(), &upright, 1e-3);
         let f0c = m.predict(
             &TireState::default(),
@@ -884,9 +884,9 @@ mod tests {
     }
 
     #[test]
-    fn a_mirrored_tyre_needs_its_camber_negated() {
-        // The vehicle evaluates a right-hand tyre in the mirrored (left-tyre) frame: vy -> -vy,
-        // fy -> -fy. For a tyre without left/right asymmetry (conicity, ply steer and the other
+    fn a_mirrored_tire_needs_its_camber_negated() {
+        // The vehicle evaluates a right-hand tire in the mirrored (left-tire) frame: vy -> -vy,
+        // fy -> -fy. For a tire without left/right asymmetry (conicity, ply steer and the other
         // odd terms zeroed) the mirrored evaluation must give the mirror image of the forces, and
         // it does only if the camber is negated as well: the mirror turns a lean to the right
         // into a lean to the left.
@@ -1059,12 +1059,12 @@ mod tests {
         ] {
             *shift = 0.0;
         }
-        let plain_tyre = TireModel::new(c);
+        let plain_tire = TireModel::new(c);
         let h = 1e-5;
         let slopes = |s: f64| {
             let (p, n) = (
-                steady_on(&plain_tyre, s, h, h),
-                steady_on(&plain_tyre, s, -h, -h),
+                steady_on(&plain_tire, s, h, h),
+                steady_on(&plain_tire, s, -h, -h),
             );
             ((p.fx_n - n.fx_n) / (2.0 * h), (p.fy_n - n.fy_n) / (2.0 * h))
         };
@@ -1072,7 +1072,7 @@ mod tests {
         assert!(dry.0 > 5e4 && dry.1.abs() > 3e4, "{dry:?}");
         assert!((ice.0 / dry.0 - 1.0).abs() < 0.01, "Kx {ice:?} {dry:?}");
         assert!((ice.1 / dry.1 - 1.0).abs() < 0.01, "Ky {ice:?} {dry:?}");
-        // exactly 1 is the tyre as it was; no friction gives no force and keeps the state
+        // exactly 1 is the tire as it was; no friction gives no force and keeps the state
         let unit = steady_on(&m, 1.0, 0.05, 0.02);
         let plain = {
             let vx = 20.0;

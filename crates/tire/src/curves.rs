@@ -1,4 +1,4 @@
-//! The characteristic curves an engineer checks a tyre property file with, computed from the
+//! The characteristic curves an engineer checks a tire property file with, computed from the
 //! steady-state Magic Formula of [`super::magic_formula`] at zero camber: pure lateral force
 //! against slip angle, pure longitudinal force against slip ratio, the friction ellipse (combined
 //! Fx and Fy at fixed slip angles while the slip ratio is swept) and the cornering stiffness
@@ -12,7 +12,7 @@
 use super::coefficients::MfCoefficients;
 use super::magic_formula::{combined_forces, nominal_load_n};
 
-/// Slip angles of the Fy curve: -15..15 deg in 0.25 deg steps (a passenger tyre peaks at 5-10 deg,
+/// Slip angles of the Fy curve: -15..15 deg in 0.25 deg steps (a passenger tire peaks at 5-10 deg,
 /// so the range shows the peak and the fall beyond it).
 pub const SLIP_ANGLE_RANGE_DEG: (f64, f64, usize) = (-15.0, 15.0, 121);
 /// Slip ratios of the Fx curve: -1 (locked) to 1 (spinning at twice the road speed), step 0.01:
@@ -21,7 +21,7 @@ pub const SLIP_RATIO_RANGE: (f64, f64, usize) = (-1.0, 1.0, 201);
 /// Slip angles of the friction ellipse, deg.
 pub const ELLIPSE_SLIP_ANGLES_DEG: [f64; 4] = [2.0, 4.0, 8.0, 12.0];
 /// Default loads, as fractions of the nominal load FNOMIN * LFZO (2, 4, 6, 8 kN for the built-in
-/// 4 kN tyre): from a lightly loaded inner wheel to a heavily loaded outer one.
+/// 4 kN tire): from a lightly loaded inner wheel to a heavily loaded outer one.
 pub const DEFAULT_LOAD_FRACTIONS: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
 
 /// The pure-slip curves at one load.

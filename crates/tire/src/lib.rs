@@ -1,9 +1,9 @@
-//! Tyre model: Pacejka Magic Formula 5.2 steady-state forces with a transient
+//! Tire model: Pacejka Magic Formula 5.2 steady-state forces with a transient
 //! (relaxation-length) slip model that stays well behaved at standstill.
 //!
 //! * `magic_formula`: MF 5.2 pure and combined slip (Pacejka, *Tyre and Vehicle Dynamics*,
 //!   2nd ed., section 4.3.2, eqs. 4.E1-4.E67), ISO sign convention;
-//! * `coefficients`: [`MfCoefficients`], whose default is Pacejka's 205/60R15 car tyre;
+//! * `coefficients`: [`MfCoefficients`], whose default is Pacejka's 205/60R15 car tire;
 //! * `tir`: reading (and writing) MF-Tyre property files;
 //! * `slip`: the carcass-deflection state [`TireState`] and its backward-Euler step;
 //! * `contact`: [`TireModel`], the per-wheel API the vehicle and driveline call;
@@ -33,7 +33,7 @@ mod magic_formula;
 mod slip;
 mod tir;
 
-pub use coefficients::{MfCoefficients, TyreSide};
+pub use coefficients::{MfCoefficients, TireSide};
 pub use contact::{ContactForces, ContactInput, PreparedContact, TireModel};
 pub use curves::{
     DEFAULT_LOAD_FRACTIONS, ELLIPSE_SLIP_ANGLES_DEG, EllipseCurve, LoadCurves,

@@ -1,4 +1,4 @@
-//! Pacejka Magic Formula 5.2 steady-state tyre forces (the MF-Tyre 5.2 / PAC2002 formulation).
+//! Pacejka Magic Formula 5.2 steady-state tire forces (the MF-Tyre 5.2 / PAC2002 formulation).
 //!
 //! Source: H. B. Pacejka, *Tyre and Vehicle Dynamics*, 2nd ed. (2006), section 4.3.2,
 //! eqs. (4.E1)-(4.E67), in the MF 5.2 form of the PAC2002 property files (camber enters through
@@ -652,7 +652,7 @@ pub fn combined_forces(
 /// [`combined_forces`] with the pure-slip shifts SHx, SVx, SHy, SVy multiplied by
 /// `shift_scale` (clamped to 0..=1).
 ///
-/// The shifts model conicity, ply steer and rolling resistance, effects of a *rolling* tyre; at
+/// The shifts model conicity, ply steer and rolling resistance, effects of a *rolling* tire; at
 /// standstill they would push a parked car around, so [`super::slip`] fades them out at low speed
 /// (the same reason MF-Tyre treats speeds below `VXLOW` specially).
 pub fn combined_forces_scaled(
@@ -669,7 +669,7 @@ pub fn combined_forces_scaled(
 /// Slips at which the *linearised* pure-slip forces reach the friction limit,
 /// `(mu_x Fz / Kx, |mu_y Fz / Ky|)` = `(1 / (Bx Cx), 1 / |By Cy|)`, at zero camber. Multiplied by
 /// the relaxation length this is the carcass deflection whose spring force equals the friction
-/// limit: the most a tyre at rest can hold (see [`super::slip`]). `None` for an axis whose slip
+/// limit: the most a tire at rest can hold (see [`super::slip`]). `None` for an axis whose slip
 /// stiffness vanishes (or `fz_n <= 0`).
 #[cfg(test)]
 pub fn friction_limited_slips(c: &MfCoefficients, fz_n: f64) -> (Option<f64>, Option<f64>) {
@@ -719,16 +719,16 @@ pub fn lateral_force_opposing_slip_n(
 mod tests {
     use super::*;
 
-    fn tyre() -> MfCoefficients {
+    fn tire() -> MfCoefficients {
         MfCoefficients::default()
     }
 
     fn fx(fz: f64, kappa: f64, alpha: f64) -> f64 {
-        combined_forces(&tyre(), fz, kappa, alpha, 0.0).fx_n
+        combined_forces(&tire(), fz, kappa, alpha, 0.0).fx_n
     }
 
     fn fy(fz: f64, kappa: f64, alpha: f64) -> f64 {
-        combined_forces(&tyre(), fz, kappa, alpha, 0.0).fy_n
+        combined_forces(&tire(), fz, kappa, alpha, 0.0).fy_n
     }
 
     /// Extremes of `f` over `[lo, hi]` on a fine grid.
@@ -774,14 +774,14 @@ mod tests {
             "right peak {}",
             min / fz
         );
-        let m = combined_forces(&tyre(), fz, 0.0, 0.0, 0.0);
+        let m = combined_forces(&tire(), fz, 0.0, 0.0, 0.0);
         assert!((m.mu_y + 0.990).abs() < 1e-12);
         assert!((m.mu_x - 1.210).abs() < 1e-12);
     }
 
     #[test]
     fn slip_stiffness_equals_bcd() {
-        let c = tyre();
+        let c = tire();
         for fz in [2000.0, 4000.0, 6500.0] {
             let m = combined_forces(&c, fz, 0.0, 0.0, 0.0);
             let dfz = load_change(&c, fz);
@@ -844,7 +844,7 @@ mod tests {
         for kappa in [-0.3, -0.1, -0.03, 0.03, 0.1, 0.3] {
             for alpha_deg in [-8.0f64, -3.0, 3.0, 8.0] {
                 let alpha = alpha_deg.to_radians();
-                let m = combined_forces(&tyre(), fz, kappa, alpha, 0.0);
+                let m = combined_forces(&tire(), fz, kappa, alpha, 0.0);
                 assert!(
                     m.gxa > 0.0 && m.gxa < 1.0,
                     "Gxa {} at k {kappa} a {alpha_deg}",
@@ -870,7 +870,7 @@ mod tests {
             }
         }
         // Numbers: braking at kappa = -0.1 while cornering at 5 deg keeps roughly 80 % of Fx0.
-        let m = combined_forces(&tyre(), fz, -0.1, 5f64.to_radians(), 0.0);
+        let m = combined_forces(&tire(), fz, -0.1, 5f64.to_radians(), 0.0);
         assert!(m.gxa > 0.7 && m.gxa < 0.95, "Gxa = {}", m.gxa);
     }
 
@@ -878,7 +878,7 @@ mod tests {
     fn longitudinal_curve_is_antisymmetric_about_its_shift() {
         // With SVx = 0 and PEX4 = 0 the curve is odd about kappa = -SHx exactly; about kappa = 0
         // it is odd up to the small SHx (-0.002 at Fz0: about 2 * SHx * Kx = 344 N).
-        let c = tyre();
+        let c = tire();
         let fz = 4000.0;
         let shx = c.phx1;
         for kappa in [0.01, 0.05, 0.1, 0.3, 0.9] {
@@ -894,28 +894,28 @@ mod tests {
 
     #[test]
     fn friction_limited_slips_are_mu_fz_over_stiffness() {
-        let (kx, ky) = friction_limited_slips(&tyre(), 4000.0);
+        let (kx, ky) = friction_limited_slips(&tire(), 4000.0);
         // 1.21 * 4000 / 86 040 and 0.99 * 4000 / 46 009.
         assert!((kx.unwrap() - 0.056253).abs() < 1e-6, "{kx:?}");
         assert!((ky.unwrap() - 0.086070).abs() < 1e-6, "{ky:?}");
-        assert_eq!(friction_limited_slips(&tyre(), 0.0), (None, None));
+        assert_eq!(friction_limited_slips(&tire(), 0.0), (None, None));
     }
 
     #[test]
     fn zero_or_negative_load_gives_zero_force() {
         for fz in [0.0, -100.0, f64::NAN] {
-            let m = combined_forces(&tyre(), fz, 0.2, 0.1, 0.0);
+            let m = combined_forces(&tire(), fz, 0.2, 0.1, 0.0);
             assert_eq!(m, MfForces::default());
         }
         // A tiny positive load stays finite and tiny.
-        let m = combined_forces(&tyre(), 1e-9, 0.2, 0.1, 0.0);
+        let m = combined_forces(&tire(), 1e-9, 0.2, 0.1, 0.0);
         assert!(m.fx_n.is_finite() && m.fy_n.is_finite());
         assert!(m.fx_n.abs() < 1e-8 && m.fy_n.abs() < 1e-8);
     }
 
     #[test]
     fn vehicle_convention_helper_opposes_sliding() {
-        let c = tyre();
+        let c = tire();
         for vx in [0.0, 1.0, 20.0, -15.0] {
             for vy in [-3.0, -0.5, 0.5, 3.0] {
                 let f = lateral_force_opposing_slip_n(&c, 4000.0, 0.0, vx, vy);
@@ -930,7 +930,7 @@ mod tests {
 
     #[test]
     fn shift_scale_zero_removes_the_zero_slip_forces() {
-        let c = tyre();
+        let c = tire();
         let full = combined_forces(&c, 4000.0, 0.0, 0.0, 0.0);
         // Conicity/ply steer and the Fx offset at zero slip, from SHx, SVy and SHy.
         assert!(full.fx_n.abs() > 100.0 && full.fy_n.abs() > 10.0);

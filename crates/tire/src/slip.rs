@@ -39,7 +39,7 @@
 //! What this linear model does *not* have is a relaxation length that shrinks with the slip
 //! level (Pacejka's nonlinear variant, section 7.2.2ff, and MF-Tyre 6's carcass-stiffness form):
 //! after heavy wheelspin or a locked wheel the stored practical slip unwinds with the time
-//! constant `sigma/|Vx|` like any other, so the force lets go later than on a real tyre. That
+//! constant `sigma/|Vx|` like any other, so the force lets go later than on a real tire. That
 //! is MF 5.2's behaviour and is kept; an earlier version of this module divided sigma by the
 //! local slope of the curve (up to 20 times) and so was not MF 5.2.
 //!
@@ -70,25 +70,25 @@
 //!    du/dt` (a damper `c T_x` parallel to the carcass spring `c = C_Fkappa / sigma_kappa`),
 //!    which leaves every steady state untouched. With `m` the mass the spring works against the
 //!    damping ratio is `T sqrt(c/m) / 2`: `T_x` = [`DAMPING_TIME_X_S`] gives 1.2 for a car wheel
-//!    (J = 1.2 kg m^2, Re = 0.3 m, so m = J/Re^2 = 13 kg, c = 116 kN/m for the default tyre);
+//!    (J = 1.2 kg m^2, Re = 0.3 m, so m = J/Re^2 = 13 kg, c = 116 kN/m for the default tire);
 //!    `T_y` = [`DAMPING_TIME_Y_S`] gives 1.1 for a 400 kg corner mass sideways (c = 85 kN/m),
 //!    still 0.9 at 600 kg. Overdamping only slows the settling; underdamping would ring.
 //! 2. *Wind-up cap.* At `Vx = 0` nothing bounds `u`: a wheel spinning on the spot would wind the
-//!    carcass up by metres, and once the car moves the tyre would keep pushing for seconds while
+//!    carcass up by metres, and once the car moves the tire would keep pushing for seconds while
 //!    it unwinds. The real contact patch slides once the carcass force reaches the friction
 //!    limit, so the deflection is capped where the carcass spring `c = K/sigma` (K = Kx or |Ky|)
 //!    reaches it: `|u| <= mu_x Fz / c / w`, i.e. at standstill a practical slip of `mu_x Fz / Kx`
-//!    (0.056 for the default tyre at Fz0, about 4 cm; the force there is 77 % of the peak), and
+//!    (0.056 for the default tire at Fz0, about 4 cm; the force there is 77 % of the peak), and
 //!    likewise `|tan alpha'| <= |mu_y Fz / Ky| / w` (0.086). The `1/w` widens the cap to
 //!    infinity at `VXLOW`, so nothing is capped from there up. Where the cap acts the deflection
 //!    does not depend on the wheel speed.
 //! 3. *Shifts.* The Magic Formula offsets (conicity, ply steer, the camber thrust, the SHx offset)
-//!    belong to a rolling tyre; they are scaled by `1 - w` (see
-//!    [`super::magic_formula::combined_forces_scaled`]), so a tyre at rest with no deflection
+//!    belong to a rolling tire; they are scaled by `1 - w` (see
+//!    [`super::magic_formula::combined_forces_scaled`]), so a tire at rest with no deflection
 //!    transmits exactly nothing.
 //!
 //! At every speed the relaxation lengths are floored at [`MIN_RELAXATION_LENGTH_M`] (the MF
-//! formulas go to zero with the load; for the default tyre the floor acts below about 60 N).
+//! formulas go to zero with the load; for the default tire the floor acts below about 60 N).
 
 use serde::{Deserialize, Serialize};
 
@@ -529,7 +529,7 @@ mod tests {
         let (k6, a6) = relaxation_lengths_cambered_m(&c, 4000.0, 6f64.to_radians());
         assert_eq!(k0, k6);
         assert!((a6 / a0 - (1.0 + 0.4 * 6f64.to_radians())).abs() < 1e-12);
-        // The default tyre at Fz0 and its own PKY3 at 3 deg: 0.7405 m and 0.5396 * 1.0015 m.
+        // The default tire at Fz0 and its own PKY3 at 3 deg: 0.7405 m and 0.5396 * 1.0015 m.
         let d = MfCoefficients::default();
         let (sk, sa) = relaxation_lengths_cambered_m(&d, 4000.0, 3f64.to_radians());
         assert!(

@@ -1,6 +1,6 @@
 //! The saloon body as one procedural low-poly mesh, built from the car's own dimensions: a lower
 //! body (bonnet, flanks with wheel arches cut round the wheels, boot) and a greenhouse on it whose
-//! glass (side windows, windscreen, rear window) is a darker band, all in per-vertex colours so
+//! glass (side windows, windscreen, rear window) is a darker band, all in per-vertex colors so
 //! the whole body is one mesh with one material (a few hundred flat-shaded vertices: cheap for a
 //! software renderer).
 //!
@@ -166,28 +166,28 @@ fn piecewise(points: &[(f32, f32)], x: f32) -> f32 {
     points.last().map_or(0.0, |p| p.1)
 }
 
-/// Flat-shaded triangles with a colour per face, gathered into one mesh.
+/// Flat-shaded triangles with a color per face, gathered into one mesh.
 #[derive(Default)]
 struct Builder {
     positions: Vec<[f32; 3]>,
-    colours: Vec<[f32; 4]>,
+    colors: Vec<[f32; 4]>,
 }
 
 impl Builder {
     /// A quad `a b c d` (counter-clockwise seen from outside), as two triangles.
-    fn quad(&mut self, a: Vec3, b: Vec3, c: Vec3, d: Vec3, colour: [f32; 4]) {
-        self.tri(a, b, c, colour);
-        self.tri(a, c, d, colour);
+    fn quad(&mut self, a: Vec3, b: Vec3, c: Vec3, d: Vec3, color: [f32; 4]) {
+        self.tri(a, b, c, color);
+        self.tri(a, c, d, color);
     }
 
-    fn tri(&mut self, a: Vec3, b: Vec3, c: Vec3, colour: [f32; 4]) {
+    fn tri(&mut self, a: Vec3, b: Vec3, c: Vec3, color: [f32; 4]) {
         // a degenerate triangle (a station where two lines meet) adds nothing to the picture
         if (b - a).cross(c - a).length_squared() < 1e-12 {
             return;
         }
         self.positions
             .extend([a.to_array(), b.to_array(), c.to_array()]);
-        self.colours.extend([colour; 3]);
+        self.colors.extend([color; 3]);
     }
 
     fn mesh(self) -> Mesh {
@@ -197,7 +197,7 @@ impl Builder {
             RenderAssetUsages::default(),
         )
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, self.positions)
-        .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, self.colours);
+        .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, self.colors);
         mesh.compute_flat_normals();
         mesh
     }
@@ -223,11 +223,11 @@ pub fn body_mesh(d: &BodyDims) -> Mesh {
             let z = side * w;
             let zc = side * wc;
             // the quads' winding flips with the side so each faces outwards
-            let mut q = |a: Vec3, bb: Vec3, c: Vec3, dd: Vec3, colour| {
+            let mut q = |a: Vec3, bb: Vec3, c: Vec3, dd: Vec3, color| {
                 if side > 0.0 {
-                    b.quad(a, bb, c, dd, colour);
+                    b.quad(a, bb, c, dd, color);
                 } else {
-                    b.quad(dd, c, bb, a, colour);
+                    b.quad(dd, c, bb, a, color);
                 }
             };
             // flank
@@ -266,12 +266,12 @@ pub fn body_mesh(d: &BodyDims) -> Mesh {
     for (x, facing) in [(d.front_x, 1.0f32), (d.rear_x, -1.0)] {
         let (t, s, u) = section(x);
         let m = u + BUMPER_SHARE * (s - u);
-        let mut cap = |pts: &[Vec3], colour| {
+        let mut cap = |pts: &[Vec3], color| {
             for k in 1..pts.len() - 1 {
                 if facing > 0.0 {
-                    b.tri(pts[0], pts[k + 1], pts[k], colour);
+                    b.tri(pts[0], pts[k + 1], pts[k], color);
                 } else {
-                    b.tri(pts[0], pts[k], pts[k + 1], colour);
+                    b.tri(pts[0], pts[k], pts[k + 1], color);
                 }
             }
         };
@@ -401,13 +401,13 @@ mod tests {
             );
         }
         // a greenhouse: glass faces above the belt line, the roof painted
-        let colours = match mesh.attribute(Mesh::ATTRIBUTE_COLOR) {
+        let colors = match mesh.attribute(Mesh::ATTRIBUTE_COLOR) {
             Some(bevy::mesh::VertexAttributeValues::Float32x4(c)) => c.clone(),
-            _ => panic!("colours"),
+            _ => panic!("colors"),
         };
         let glass_above_belt = v
             .iter()
-            .zip(&colours)
+            .zip(&colors)
             .filter(|(p, c)| **c == GLASS && p.y > d.belt_y() + 0.1)
             .count();
         assert!(glass_above_belt > 6, "{glass_above_belt}");

@@ -38,7 +38,7 @@ pub use maneuvers::{
     launch_speed_kmh, min_launch_s,
 };
 pub use schema::{
-    Expectations, Interpolation, Maneuver, Outcome, OutputSpec, Scene, Schedule, TireSpec,
+    Expectations, Interpolation, ManeuverSpec, Outcome, OutputSpec, Scene, Schedule, TireSpec,
 };
 pub use tire::{
     BUILTIN_LKY, NOMINAL_LOAD_BAND, RADIUS_TOLERANCE, TireFitWarning, TireScaling, builtin_tire,

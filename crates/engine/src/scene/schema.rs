@@ -29,7 +29,7 @@ pub struct Scene {
     #[serde(skip_serializing_if = "SurfaceSpec::is_default")]
     pub surface: SurfaceSpec,
     /// The commands over time.
-    pub maneuver: Maneuver,
+    pub maneuver: ManeuverSpec,
     /// Length of the measured part, from t = 0 (the launch before it is extra).
     pub duration_s: f64,
     /// Physics step (s).
@@ -53,7 +53,7 @@ impl Default for Scene {
             driveline: DrivelineSpec::default(),
             tire: TireSpec::default(),
             surface: SurfaceSpec::default(),
-            maneuver: Maneuver::default(),
+            maneuver: ManeuverSpec::default(),
             duration_s: 5.0,
             step_s: 0.005,
             stop_after_turn_deg: None,
@@ -141,10 +141,12 @@ impl Schedule {
     }
 }
 
-/// The maneuver: the car starts at rest at t = -launch_s (paper: -6 s).
+/// The scene's `maneuver` section, what the driver does: the car starts at rest at t = -launch_s
+/// (paper: -6 s), then follows the schedules or the standard maneuver its `kind` names. (The
+/// comparison's list of standard maneuvers is another type, `maneuvers::Maneuver`.)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct Maneuver {
+pub struct ManeuverSpec {
     /// Time from rest to t = 0 (s), in which the speed controller brings the car up to speed.
     pub launch_s: f64,
     /// Speed the P controller holds (km/h; paper: 60 km/h).
@@ -162,7 +164,7 @@ pub struct Maneuver {
     pub kind: ManeuverKind,
 }
 
-impl Default for Maneuver {
+impl Default for ManeuverSpec {
     fn default() -> Self {
         Self {
             launch_s: 6.0,

@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use super::maneuver::kind_command;
 use super::settings::{SimClock, SimSettings};
 use super::telemetry::Telemetry;
-use crate::scene::Maneuver;
+use crate::scene::ManeuverSpec;
 use crate::vehicle::DriveCommand;
 
 /// Who writes the command this tick.
@@ -24,7 +24,7 @@ pub enum CommandSource {
 }
 
 /// The maneuver's command at time `t_s` (0 = start of the measured part).
-pub fn maneuver_command(m: &Maneuver, t_s: f64) -> DriveCommand {
+pub fn maneuver_command(m: &ManeuverSpec, t_s: f64) -> DriveCommand {
     DriveCommand {
         target_speed_kmh: m.target_speed_kmh.value_at(t_s),
         steer_deg: m.steer_deg.value_at(t_s),

@@ -1,13 +1,13 @@
-//! Road surfaces on the test pad: a tyre-road friction scale per region, looked up under each
+//! Road surfaces on the test pad: a tire-road friction scale per region, looked up under each
 //! wheel's contact point every tick.
 //!
 //! # The model
 //!
 //! A surface is one number per place, the friction scale `s` relative to the dry asphalt the
-//! tyre's property file was measured on. It is applied at each contact as the MF-Tyre friction
+//! tire's property file was measured on. It is applied at each contact as the MF-Tyre friction
 //! scaling factors LMUX and LMUY (MF-Tyre / MF-Swift 6.x user manual, "scaling factors";
 //! Pacejka, *Tyre and Vehicle Dynamics*, 2nd ed., sec. 4.3.2, where lambda_mux and lambda_muy
-//! are the factors a user sets "to represent a change in road surface"): the tyre's own LMUX and
+//! are the factors a user sets "to represent a change in road surface"): the tire's own LMUX and
 //! LMUY are multiplied by `s` for that contact and that tick (see
 //! [`crate::tire::ContactInput::friction_scale`]). In the MF 5.2 formulas of `src/tire` that
 //! means:
@@ -57,18 +57,18 @@ use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The lowest free friction scale a scene may set: half of Wong's ice (0.1 of dry peak, 0.07
-/// sliding), about wet glare ice; below it the tyre model's friction-limited slips grow
+/// sliding), about wet glare ice; below it the tire model's friction-limited slips grow
 /// unphysically large.
 pub const MIN_FRICTION_SCALE: f64 = 0.05;
 /// The highest free friction scale: 1.5 times dry asphalt, above the ~1.2 of a high-grip test
-/// surface or a warm track (still within a road tyre's fitted range of the shape factors).
+/// surface or a warm track (still within a road tire's fitted range of the shape factors).
 pub const MAX_FRICTION_SCALE: f64 = 1.5;
 
 /// What a region of the pad is: a named preset or a free friction scale (relative to dry
 /// asphalt, see the module documentation for the values and their source).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub enum Grip {
-    /// Dry asphalt: 1.0 (the tyre file's own friction).
+    /// Dry asphalt: 1.0 (the tire file's own friction).
     #[default]
     Dry,
     /// Wet asphalt: 0.7.
@@ -117,7 +117,7 @@ impl SurfaceRegion {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SurfaceSpec {
-    /// The surface wherever no region lies (default dry: exactly the tyre file's friction).
+    /// The surface wherever no region lies (default dry: exactly the tire file's friction).
     pub base: Grip,
     /// Rectangles, each over the ones before it.
     pub regions: Vec<SurfaceRegion>,

@@ -4,7 +4,7 @@
 use crate::common::repo_text;
 use tvdsim_engine::scene::Scene;
 use tvdsim_engine::sim::build_car;
-use tvdsim_engine::tire::{MfCoefficients, TirError, TyreSide, combined_forces};
+use tvdsim_engine::tire::{MfCoefficients, TirError, TireSide, combined_forces};
 
 const SEDAN: &str = include_str!("../../../../tests/fixtures/tir/Sedan_Pac02Tire.tir");
 const VAN: &str = include_str!("../../../../tests/fixtures/tir/mf_185_80R14.tir");
@@ -60,7 +60,7 @@ fn chrono_files_load_as_they_come_with_their_key_values() {
     assert_eq!((c.pdy1, c.pky1, c.pky2), (1.0489, -21.92, 2.0012));
     assert_eq!((c.pcx1, c.pdx1, c.pkx1), (1.6411, 1.1739, 22.303));
     assert_eq!((c.lfzo, c.lky), (0.81, 1.0));
-    assert_eq!(c.tyre_side, TyreSide::Left);
+    assert_eq!(c.tire_side, TireSide::Left);
 
     let v = MfCoefficients::from_tir_str(VAN, "mf_185_80R14.tir").unwrap();
     assert_eq!((v.fnomin_n, v.unloaded_radius_m), (3800.0, 0.376));
@@ -196,7 +196,7 @@ fn right_file_is_the_mirror_image_of_the_left_one() {
     let right_text = SEDAN.replace("'LEFT'", "'RIGHT'");
     let left = read(SEDAN).unwrap();
     let right = read(&right_text).unwrap();
-    assert_eq!(right.tyre_side, TyreSide::Right);
+    assert_eq!(right.tire_side, TireSide::Right);
     // The file is asymmetric (ply steer, conicity): mirroring changes the tire.
     let at_zero = |c: &MfCoefficients| combined_forces(c, 4000.0, 0.0, 0.0, 0.0).fy_n;
     assert!(at_zero(&left).abs() > 10.0, "{}", at_zero(&left));
@@ -224,7 +224,7 @@ fn right_file_is_the_mirror_image_of_the_left_one() {
 }
 
 #[test]
-fn an_unknown_tyre_side_or_a_file_that_is_no_tir_is_refused() {
+fn an_unknown_tire_side_or_a_file_that_is_no_tir_is_refused() {
     let text = SEDAN.replace("'LEFT'", "'MIDDLE'");
     let e = read(&text).unwrap_err();
     let m = e.to_string();

@@ -1,4 +1,4 @@
-//! The built-in tyre (Pacejka 2006, Table A3.1: 205/60R15, MF 5.2) against published cornering
+//! The built-in tire (Pacejka 2006, Table A3.1: 205/60R15, MF 5.2) against published cornering
 //! stiffness data, computed from the model's own steady-state forces.
 //!
 //! Published values (quoted by McHenry Software's SMAC/MSMAC documentation,
@@ -6,11 +6,11 @@
 //! <http://www.mchenrysoftware.com/medit32/readme/msmac/truck.trailertireproperties.htm>):
 //!
 //! - T. D. Gillespie, *Fundamentals of Vehicle Dynamics*, SAE 1992, pp. 347-355: radial passenger
-//!   car tyres have a cornering stiffness of about 15 % of the load per degree of slip angle,
-//!   range 11-19 % per degree; low aspect ratio (0.60 and lower) performance tyres "as much as
+//!   car tires have a cornering stiffness of about 15 % of the load per degree of slip angle,
+//!   range 11-19 % per degree; low aspect ratio (0.60 and lower) performance tires "as much as
 //!   25 % to 30 %";
 //! - G. A. Tapia, "Extended Tire Testing", Calspan, Nov 1983 (NTIS PB 85 103604), p. 120:
-//!   automobile tyres generally 16-17 % of the load per degree.
+//!   automobile tires generally 16-17 % of the load per degree.
 //!
 //! Per radian (x 180/pi): radial 6.3-10.9 (typical 8.6), low-aspect up to 14.3-17.2, Calspan
 //! 9.2-9.7.
@@ -29,7 +29,7 @@ fn cornering_coefficient_per_rad(m: &TireModel, fz: f64) -> f64 {
 }
 
 #[test]
-fn built_in_cornering_stiffness_lies_in_the_published_band_for_a_60_series_tyre() {
+fn built_in_cornering_stiffness_lies_in_the_published_band_for_a_60_series_tire() {
     // The book's set as it is (LKY = 1), at its nominal load of 4 kN.
     let m = TireModel::default();
     assert_eq!(m.coefficients.lky, 1.0);
@@ -38,7 +38,7 @@ fn built_in_cornering_stiffness_lies_in_the_published_band_for_a_60_series_tyre(
     let per_degree = c * DEG;
     // 11.5 per radian = 0.201 of the load per degree: above Gillespie's ordinary radial band
     // (0.11-0.19 per degree) and Calspan's 0.16-0.17, below the 0.25-0.30 of low-aspect
-    // performance tyres: inside the published 0.11-0.30 per degree for this class (aspect 0.60).
+    // performance tires: inside the published 0.11-0.30 per degree for this class (aspect 0.60).
     assert!(
         (0.11..=0.30).contains(&per_degree),
         "{per_degree} per degree"
@@ -49,7 +49,7 @@ fn built_in_cornering_stiffness_lies_in_the_published_band_for_a_60_series_tyre(
     );
     assert!(
         per_degree < 0.25,
-        "now a low-aspect performance tyre: {per_degree}"
+        "now a low-aspect performance tire: {per_degree}"
     );
     assert!((c - 11.50).abs() < 0.01, "{c} per radian");
 }
@@ -80,7 +80,7 @@ fn built_in_lateral_force_is_linear_at_small_slip_angles() {
 /// load at the rear's static load (0.42 per degree), a race tire's stiffness. The tire a scene
 /// uses now lies in the published band of its class at every static wheel load of the car.
 #[test]
-fn the_built_in_tire_as_the_car_uses_it_stays_in_the_passenger_tyre_band() {
+fn the_built_in_tire_as_the_car_uses_it_stays_in_the_passenger_tire_band() {
     let m = TireModel::new(tvdsim_engine::scene::builtin_tire());
     for corner in tvdsim_engine::vehicle::corners(&tvdsim_engine::vehicle::VehicleParams::default())
     {

@@ -1,5 +1,5 @@
 //! The contact's golden numbers. `tests/golden/contact_grid.txt` (in this crate) holds, as exact
-//! f64 bit patterns, what the tyre contact gives over a grid of inputs: one wheel's tick through
+//! f64 bit patterns, what the tire contact gives over a grid of inputs: one wheel's tick through
 //! [`TireModel`] and [`PreparedContact`], and the steady-state [`combined_forces_scaled`] below
 //! it. [`the_contact_gives_the_golden_numbers_bit_for_bit`] evaluates the live code over the same
 //! grid and compares every number with the file's: the numbers pin the contact's outputs, so a
@@ -100,7 +100,7 @@ fn header() -> String {
     };
     format!(
         "\
-# Golden numbers of the tyre contact (crate tvdsim-tire): what the contact gives over a grid of
+# Golden numbers of the tire contact (crate tvdsim-tire): what the contact gives over a grid of
 # inputs, every output as its exact IEEE 754 f64 bit pattern. They pin the contact's outputs:
 # the test contact::golden::the_contact_gives_the_golden_numbers_bit_for_bit evaluates the live
 # code over the same grid and compares every number here bit for bit, so a change meant to leave
@@ -147,7 +147,7 @@ fn header() -> String {
 {mf_columns}
 #
 # The coefficient sets, in this order, each with its contact blocks, then its nan-spin block,
-# then its mf blocks: `default` (MfCoefficients::default(), Pacejka's 205/60R15 car tyre), and
+# then its mf blocks: `default` (MfCoefficients::default(), Pacejka's 205/60R15 car tire), and
 # the files Sedan_Pac02Tire.tir and mf_185_80R14.tir of tests/fixtures/tir at the workspace's
 # root.
 ",

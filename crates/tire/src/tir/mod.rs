@@ -1,4 +1,4 @@
-//! Reader (and writer) for MF-Tyre / PAC2002 tyre property files (`.tir`).
+//! Reader (and writer) for MF-Tyre / PAC2002 tire property files (`.tir`).
 //!
 //! The format: `[SECTION]` headers, `KEY = value` lines, comments from `$` or `!` to the end of
 //! the line (outside quotes), quoted strings such as `'meter'`, numbers such as `1.2e-3` (the
@@ -62,7 +62,7 @@ pub use error::TirError;
 
 use std::path::Path;
 
-use super::coefficients::{MfCoefficients, TyreSide};
+use super::coefficients::{MfCoefficients, TireSide};
 use fields::{FIELDS, Kind, OPTIONAL_FIELDS, zeroed};
 use parse::Parsed;
 use probe::{blame, non_finite_at};
@@ -121,8 +121,8 @@ impl MfCoefficients {
                 .number(field.key)?
                 .map(|(value, _)| to_si(field.key, value));
         }
-        c.tyre_side = parsed.side()?;
-        if c.tyre_side == TyreSide::Right {
+        c.tire_side = parsed.side()?;
+        if c.tire_side == TireSide::Right {
             c.mirror_side();
         }
         if let Some(at) = non_finite_at(&c) {

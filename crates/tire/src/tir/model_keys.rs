@@ -2,7 +2,7 @@
 //! `PROPERTY_FILE_FORMAT`), refused when this model does not implement it, and its side
 //! (`TYRESIDE`).
 
-use super::super::coefficients::TyreSide;
+use super::super::coefficients::TireSide;
 use super::TirError;
 use super::parse::{Parsed, parse_number, string_value};
 
@@ -77,13 +77,13 @@ impl Parsed<'_> {
     }
 
     /// The side the file describes (module docs).
-    pub(super) fn side(&self) -> Result<TyreSide, TirError> {
+    pub(super) fn side(&self) -> Result<TireSide, TirError> {
         let Some(entry) = self.entries.get("TYRESIDE") else {
-            return Ok(TyreSide::Left);
+            return Ok(TireSide::Left);
         };
         match string_value(entry.value).to_ascii_uppercase().as_str() {
-            "LEFT" | "UNKNOWN" => Ok(TyreSide::Left),
-            "RIGHT" => Ok(TyreSide::Right),
+            "LEFT" | "UNKNOWN" => Ok(TireSide::Left),
+            "RIGHT" => Ok(TireSide::Right),
             _ => Err(self.unsupported("TYRESIDE", entry, "not a tire side", SIDE_ALLOWED)),
         }
     }

@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::super::coefficients::{MfCoefficients, TyreSide};
+use super::super::coefficients::{MfCoefficients, TireSide};
 use super::fields::{FIELDS, OPTIONAL_FIELDS};
 
 impl MfCoefficients {
@@ -13,7 +13,7 @@ impl MfCoefficients {
     /// `TYRESIDE = 'RIGHT'`.
     pub fn to_tir_string(&self) -> String {
         let mut copy = self.clone();
-        if copy.tyre_side == TyreSide::Right {
+        if copy.tire_side == TireSide::Right {
             copy.mirror_side();
         }
         let mut out = String::new();
@@ -35,9 +35,9 @@ impl MfCoefficients {
         for section in sections {
             let _ = writeln!(out, "[{section}]");
             if section == "MODEL" {
-                let side = match copy.tyre_side {
-                    TyreSide::Left => "LEFT",
-                    TyreSide::Right => "RIGHT",
+                let side = match copy.tire_side {
+                    TireSide::Left => "LEFT",
+                    TireSide::Right => "RIGHT",
                 };
                 let _ = writeln!(out, "{:<24} = 'PAC2002'", "PROPERTY_FILE_FORMAT");
                 let _ = writeln!(out, "{:<24} = 6", "FITTYP");
