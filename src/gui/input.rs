@@ -47,6 +47,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("1 / 2", "actuator 1 (B1/C1) / 2 (B2/C2) on / off"),
     ("C", "camera: chase, top-down, orbit (right-drag, wheel)"),
     ("F", "tire force arrows on / off"),
+    ("G", "graphics quality: low, medium, high"),
     ("P", "pause / resume"),
     ("N", "one physics step (while paused)"),
     ("R", "reset: the scene from its start"),
