@@ -1,4 +1,4 @@
-//! `--mcap FILE`: a finished run handed to [`crate::mcap_export`] as plain data (each telemetry
+//! `--mcap FILE`: a finished run handed to [`crate::export::mcap`] as plain data (each telemetry
 //! sample field by field, the car's shape from its parameters, the scene as RON) and written
 //! atomically. An MCAP file is the user's like a recording: an existing one is never replaced,
 //! and that is refused before anything runs ([`refuse_existing`]).
@@ -8,11 +8,11 @@ use std::path::Path;
 use super::Exit;
 use crate::analysis::RunResult;
 use crate::driveline::SlipState;
-use crate::files::{self, Existing};
-use crate::mcap_export::{
+use crate::export::mcap::{
     ActuatorMode, ActuatorState, BodyState, CarShape, CommandState, McapRun, Tick, WheelState,
     YawControlState, encode_mcap,
 };
+use crate::files::{self, Existing};
 use crate::scene::Scene;
 use crate::sim::Sample;
 use crate::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, ackermann_angles_rad, bevy_to_iso};

@@ -34,10 +34,10 @@ pub(super) fn write_atomic(
         .map_err(|e| Exit::Failure(format!("{}: {e}", path.display())))
 }
 
-/// A run's time series as CSV at `path` (the columns of `sim::csv_out`), written atomically.
+/// A run's time series as CSV at `path` (the columns of [`crate::export::csv`]), written atomically.
 pub(super) fn write_run_csv(r: &RunResult, path: &Path) -> Result<(), Exit> {
     write_atomic(path, |out| {
-        crate::sim::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
+        crate::export::csv::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
             .map_err(std::io::Error::from)
     })
 }

@@ -9,7 +9,7 @@ use serde_json::json;
 use super::Exit;
 use super::args::TireArgs;
 use super::output::{print_json, write_atomic};
-use crate::plot::{Panel, Series, save_panels};
+use crate::export::plot::{Panel, Series, save_panels};
 use crate::tire::{MfCoefficients, TireCurves, default_loads_n, nominal_load_n};
 
 /// Largest load accepted by `--load`, as a multiple of the tire's nominal load: MF fits are made

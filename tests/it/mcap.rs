@@ -27,7 +27,7 @@ const SCENE: &str = r#"Scene(
     ),
 )"#;
 
-/// The CSV's columns are printed with 6 decimals (`sim::csv_out`), so a value read back from the
+/// The CSV's columns are printed with 6 decimals (`export::csv`), so a value read back from the
 /// MCAP file (full f64) differs from its CSV text by at most half the last digit, 5e-7.
 const CSV_ROUNDING: f64 = 5e-7;
 /// `t_s` is printed with 4 decimals: 5e-5 s, i.e. 50 000 ns.

@@ -1,6 +1,6 @@
 //! tvdsim's headless engine: the car, the simulation plugin and its hook sets, scenes, replays,
 //! what a run means, and every command's work that needs no window (checks, the paper's studies,
-//! sweeps, the standard maneuvers, MCAP and PNG exports).
+//! sweeps, the standard maneuvers, and the writers of CSV, MCAP and PNG files: [`export`]).
 //!
 //! It builds on Bevy without a renderer (`std`, `multi_threaded`, `bevy_log`: ECS, app, time,
 //! transforms) and `bevy_rapier3d` with `dim3` only; its normal dependency tree holds no wgpu,
@@ -17,13 +17,12 @@
 //! | layer | modules | what it is |
 //! |---|---|---|
 //! | 0 | [`files`], [`driveline`], [`tire`] | the model crates: safe files, the driveline network, the tire |
-//! | 1 | [`plot`], [`mcap_export`] | plain writers: PNG plots, a run as MCAP bytes |
-//! | 2 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
-//! | 3 | [`scene`] | scene files: the schema a run is made of, loading and validation |
-//! | 4 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |
-//! | 5 | [`analysis`] | what a run means: circle fit, metrics, outcome, summary |
-//! | 6 | [`replay`] | recording, the replay file, re-simulation |
-//! | 7 | [`check`], [`study`], [`sweep`], [`maneuvers`] | scene expectations and JUnit; the paper's studies; design sweeps; the standard maneuvers' comparison |
+//! | 1 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
+//! | 2 | [`scene`] | scene files: the schema a run is made of, loading and validation |
+//! | 3 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |
+//! | 4 | [`analysis`], [`export`] | what a run means: circle fit, metrics, outcome, summary; the writers: telemetry CSV, MCAP, PNG plots |
+//! | 5 | [`replay`] | recording, the replay file, re-simulation |
+//! | 6 | [`check`], [`study`], [`sweep`], [`maneuvers`] | scene expectations and JUnit; the paper's studies; design sweeps; the standard maneuvers' comparison |
 //!
 //! A feature that must run inside the physics tick (recording, a controller, a window view) joins
 //! one of [`sim::SimSystems`]' hook sets from its own plugin; sim never names another module's
@@ -51,9 +50,8 @@ macro_rules! field {
 
 pub mod analysis;
 pub mod check;
+pub mod export;
 pub mod maneuvers;
-pub mod mcap_export;
-pub mod plot;
 pub mod replay;
 pub mod scene;
 pub mod sim;

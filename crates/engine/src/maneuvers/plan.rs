@@ -222,7 +222,7 @@ fn write_csv(r: &RunResult, out_dir: &Path, m: Maneuver) -> anyhow::Result<Strin
         .join(m.name())
         .join(format!("{}.csv", file_stem(&r.summary.scene)));
     write_atomic(&path, Existing::Replace, |out| {
-        crate::sim::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
+        crate::export::csv::write_csv(out, &r.shaft_names, &r.actuator_names, &r.history)
             .map_err(std::io::Error::from)
     })?;
     Ok(path.display().to_string())

@@ -6,7 +6,7 @@ use std::path::Path;
 use super::plan::Maneuver;
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
-use crate::plot::{Panel, Series, save_panels};
+use crate::export::plot::{Panel, Series, save_panels};
 
 /// The few signals a plot needs of one run (t >= 0).
 #[derive(Debug, Clone)]

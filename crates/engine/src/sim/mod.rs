@@ -21,7 +21,6 @@
 //! could change a result and that nothing orders make the app fail to start, in every test.
 
 mod batch;
-mod csv_out;
 mod maneuver;
 mod plugin;
 mod restart;
@@ -32,7 +31,6 @@ mod stop;
 mod telemetry;
 
 pub use batch::{BATCH_CARS, BatchRun, batch_headless_app, run_batch};
-pub use csv_out::write_csv;
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};

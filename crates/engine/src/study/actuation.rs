@@ -9,7 +9,7 @@ use super::vehicle_runs::{
 };
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
-use crate::plot::{Panel, save_panels};
+use crate::export::plot::{Panel, save_panels};
 
 const KINDS: [DrivelineKind; 2] = [DrivelineKind::SpcTvd, DrivelineKind::RavTvd];
 const STEERS_DEG: [f64; 2] = [0.0, 5.0];

@@ -21,7 +21,7 @@ use super::vehicle_runs::{
 };
 use crate::analysis::{RunResult, steady_part};
 use crate::driveline::{DrivelineKind, actuator_transfer};
-use crate::plot::{Panel, save_panels};
+use crate::export::plot::{Panel, save_panels};
 use crate::scene::{Outcome, Scene, Schedule};
 
 /// Long enough for every car to settle on its circle (the SA and OD scenes' own duration).

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use crate::driveline::LinearLoad;
 use crate::driveline::{Driveline, DrivelineSpec, PAPER_WHEEL_INERTIA_KGM2};
+use crate::export::plot::{Panel, Series, save_panels};
 use crate::files::{Existing, write_atomic};
-use crate::plot::{Panel, Series, save_panels};
 
 /// Table 2 loads.
 pub const T_IN_NM: f64 = 20.0;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::vehicle_runs::{fmt_opt, run_paper_files};
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
-use crate::plot::{Panel, Series, save_panels};
+use crate::export::plot::{Panel, Series, save_panels};
 use crate::sim::Sample;
 
 /// The comparison's length: the first 10 s of the SA and OD scenes (the steer comes on at 0.2 s).

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::vehicle_runs::{run_plan, study_scene, trajectory};
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineSpec;
-use crate::plot::{Panel, save_panels};
+use crate::export::plot::{Panel, save_panels};
 use crate::scene::Scene;
 
 pub const VARIATIONS_PCT: [i32; 3] = [-10, 0, 10];

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use super::vehicle_runs::{actuator_label, engaged, fmt_opt, run_plan, study_scene, trajectory};
 use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
-use crate::plot::{Panel, save_panels};
+use crate::export::plot::{Panel, save_panels};
 use crate::scene::{Scene, Schedule};
 
 pub const SPEEDS_KMH: [f64; 4] = [30.0, 60.0, 75.0, 90.0];

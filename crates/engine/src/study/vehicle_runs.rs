@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use super::paper_scenes::paper_scene;
 use crate::analysis::{RunResult, run_scenes};
 use crate::driveline::DrivelineKind;
-use crate::plot::Series;
+use crate::export::plot::Series;
 use crate::scene::{Scene, Schedule};
 use crate::sim::BATCH_CARS;
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context, bail};
 
-use crate::plot::{Heatmap, Panel, Series, save_heatmap, save_panels};
+use crate::export::plot::{Heatmap, Panel, Series, save_heatmap, save_panels};
 
 /// A results.csv read back: its header and its rows as text.
 #[derive(Debug, Clone, PartialEq)]

@@ -9,11 +9,10 @@ use std::path::{Path, PathBuf};
 /// re-exports under these names.
 const LAYERS: &[&[&str]] = &[
     &["files", "driveline", "tire"],
-    &["plot", "mcap_export"],
     &["vehicle"],
     &["scene"],
     &["sim"],
-    &["analysis"],
+    &["analysis", "export"],
     &["replay"],
     &["check", "study", "sweep", "maneuvers"],
 ];

@@ -7,8 +7,8 @@ use super::input::McapRun;
 
 /// The records `scene` (its name and RON text), `summary` (the run summary's JSON) and `tvdsim`
 /// (the program's version and the scene time at log time 0).
-pub fn metadata_records(run: &McapRun) -> Vec<mcap::records::Metadata> {
-    let record = |name: &str, pairs: &[(&str, String)]| mcap::records::Metadata {
+pub fn metadata_records(run: &McapRun) -> Vec<::mcap::records::Metadata> {
+    let record = |name: &str, pairs: &[(&str, String)]| ::mcap::records::Metadata {
         name: name.to_string(),
         metadata: pairs
             .iter()

@@ -68,7 +68,7 @@ pub enum McapError {
     },
     /// The MCAP library refused.
     #[error("writing MCAP: {0}")]
-    Mcap(#[from] mcap::McapError),
+    Mcap(#[from] ::mcap::McapError),
 }
 
 /// What was written, for the caller's message.
@@ -91,7 +91,7 @@ struct Channel {
 
 /// The MCAP writer with the channels of one run.
 struct Out {
-    writer: mcap::Writer<Cursor<Vec<u8>>>,
+    writer: ::mcap::Writer<Cursor<Vec<u8>>>,
     topics: Vec<String>,
     used: BTreeSet<String>,
     buf: Vec<u8>,
@@ -143,7 +143,7 @@ impl Out {
         })?;
         ch.sequence = ch.sequence.wrapping_add(1);
         self.writer.write_to_known_channel(
-            &mcap::records::MessageHeader {
+            &::mcap::records::MessageHeader {
                 channel_id: ch.id,
                 sequence: ch.sequence,
                 log_time: log_time_ns,
@@ -203,8 +203,8 @@ pub fn encode_mcap(run: &McapRun) -> Result<(Vec<u8>, McapStats), McapError> {
             });
         }
     }
-    let options = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Lz4))
+    let options = ::mcap::WriteOptions::new()
+        .compression(Some(::mcap::Compression::Lz4))
         .library(format!("tvdsim {}", env!("CARGO_PKG_VERSION")));
     let mut out = Out {
         writer: options.create(Cursor::new(Vec::new()))?,
@@ -268,7 +268,7 @@ pub fn encode_mcap(run: &McapRun) -> Result<(Vec<u8>, McapStats), McapError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mcap_export::{CarShape, Tick};
+    use crate::export::mcap::{CarShape, Tick};
 
     fn tick(t_s: f64, shafts: usize) -> Tick {
         Tick {

@@ -1,7 +1,7 @@
 //! The plot topics: every CSV quantity as a protobuf message, one message type per kind of thing
 //! (body, command, wheel, actuator, shaft, yaw controller), so Foxglove's Plot panel can plot any
 //! field (`/wheel/rl.fx_n`, `/actuator/B1.slip_power_w`, ...). Field names and units are the
-//! CSV's (`sim::csv_out`), so a column and its topic field read the same.
+//! CSV's (`export::csv`), so a column and its topic field read the same.
 //!
 //! The schemas are derived by `foxglove::Encode` (a proto3 `FileDescriptorSet` per message, built
 //! at run time from the Rust types: no `protoc` at build time).

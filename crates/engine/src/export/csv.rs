@@ -2,11 +2,11 @@
 
 use std::io::Write;
 
-use super::telemetry::Sample;
+use crate::sim::Sample;
 use crate::vehicle::CORNER_NAMES;
 
 /// The CSV's column names for a driveline with these shafts and actuators.
-pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
+fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
     let mut h: Vec<String> = [
         "t_s",
         "x_m",
@@ -56,7 +56,7 @@ pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<Strin
 }
 
 /// One sample as a CSV row, in [`header`]'s columns.
-pub fn row(s: &Sample) -> Vec<String> {
+fn row(s: &Sample) -> Vec<String> {
     let f = |v: f64| format!("{v:.6}");
     let mut r = vec![
         format!("{:.4}", s.t_s),
@@ -106,8 +106,8 @@ pub fn write_csv(
     shaft_names: &[String],
     actuator_names: &[String; 2],
     samples: &[Sample],
-) -> csv::Result<()> {
-    let mut w = csv::Writer::from_writer(out);
+) -> ::csv::Result<()> {
+    let mut w = ::csv::Writer::from_writer(out);
     w.write_record(header(shaft_names, actuator_names))?;
     for s in samples {
         w.write_record(row(s))?;
