@@ -21,3 +21,23 @@ pub fn repo(rel: impl AsRef<Path>) -> PathBuf {
 pub fn repo_text(rel: &str) -> String {
     repo(rel).to_string_lossy().into_owned()
 }
+
+/// Every file under the repository's folder `dir` (its subfolders too) whose name ends in `ext`,
+/// sorted; there must be one.
+pub fn files_under(dir: &str, ext: &str) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![repo(dir)];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.to_string_lossy().ends_with(ext) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    assert!(!out.is_empty(), "no {ext} files under {dir}");
+    out
+}

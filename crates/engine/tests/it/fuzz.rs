@@ -24,7 +24,7 @@
 //! `TVDSIM_FUZZ_CASES=1000000 cargo test --release -p tvdsim-engine --test it fuzz::`.
 
 use crate::alloc_count::peak_bytes;
-use crate::common::repo;
+use crate::common::{files_under, repo};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -79,24 +79,6 @@ fn seed(harness: u64) -> u64 {
 
 // ---------------------------------------------------------------------------------------------
 // The corpus: the shipped files.
-
-fn files_under(dir: &str, ext: &str) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![repo(dir)];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.to_string_lossy().ends_with(ext) {
-                out.push(p);
-            }
-        }
-    }
-    out.sort();
-    assert!(!out.is_empty(), "no {ext} files under {dir}");
-    out
-}
 
 fn read_all(paths: &[PathBuf]) -> Vec<Vec<u8>> {
     paths.iter().map(|p| std::fs::read(p).unwrap()).collect()

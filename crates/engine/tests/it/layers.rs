@@ -3,7 +3,9 @@
 //! of a lower layer or the module itself. A new import that points up or sideways fails here.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use crate::common::{files_under, repo};
 
 /// The layers of the engine's `src/lib.rs`, lowest (layer 0) first; layer 0 is the model crates it
 /// re-exports under these names.
@@ -19,17 +21,6 @@ const LAYERS: &[&[&str]] = &[
 
 fn layer_of(module: &str) -> Option<usize> {
     LAYERS.iter().position(|l| l.contains(&module))
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs") {
-            out.push(p);
-        }
-    }
 }
 
 /// The top-level module a source file belongs to (`src/sim/plugin.rs` -> `sim`).
@@ -112,10 +103,8 @@ fn super_paths(text: &str) -> Vec<(usize, usize, String)> {
 
 #[test]
 fn layers_import_only_downward() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    files.sort();
+    let src = repo("crates/engine/src");
+    let files = files_under("crates/engine/src", ".rs");
     let mut wrong = Vec::new();
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     for file in &files {

@@ -11,7 +11,7 @@ use serde_json::Value;
 use tvdsim_engine::driveline::{DrivelineKind, DrivelineSpec};
 use tvdsim_engine::scene::{Scene, load_scene, parse_scene};
 
-use crate::common::repo;
+use crate::common::{files_under, repo};
 
 /// The header of the page's field tables (other tables, such as the old forms', are not read).
 const FIELD_HEADER: &str = "| field | unit | range | default | meaning |";
@@ -103,8 +103,7 @@ fn scenes() -> Vec<Scene> {
             ..Scene::default()
         })
         .collect();
-    let mut files = Vec::new();
-    ron_files(&repo("scenes"), &mut files);
+    let files = files_under("scenes", ".ron");
     assert!(files.len() > 20, "the shipped scenes: {files:?}");
     out.extend(
         files
@@ -112,17 +111,6 @@ fn scenes() -> Vec<Scene> {
             .map(|f| load_scene(f).unwrap_or_else(|e| panic!("{e}"))),
     );
     out
-}
-
-fn ron_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.is_dir() {
-            ron_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "ron") {
-            out.push(p);
-        }
-    }
 }
 
 #[test]
