@@ -22,24 +22,16 @@ pub(super) fn run(args: &PaperArgs) -> Result<(), Exit> {
             )));
         }
     }
-    let names: Vec<&str> = if args.studies.is_empty() {
-        study::STUDIES.iter().map(|st| st.name).collect()
-    } else {
-        args.studies.iter().map(String::as_str).collect()
-    };
-    let mut obj = serde_json::Map::new();
-    for name in names {
-        let out = study::run(name, &args.out)?;
+    let json = study::run_studies(&args.studies, &args.out, |out| {
         if !args.json {
             println!("== {} ==\n{}", out.name, out.report);
         }
         for f in &out.files {
             eprintln!("wrote {}", f.display());
         }
-        obj.insert(out.name.to_string(), out.json);
-    }
+    })?;
     if args.json {
-        print_json(&serde_json::Value::Object(obj))?;
+        print_json(&json)?;
     }
     Ok(())
 }

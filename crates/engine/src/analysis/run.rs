@@ -6,7 +6,10 @@ use super::maneuver_run::{maneuver_metrics, passive_circle_scene};
 use super::metrics::summarize;
 use super::summary::RunSummary;
 use crate::scene::Scene;
-use crate::sim::{Sample, SimStatus, Telemetry, build_car, run_batch, run_to_end};
+use crate::sim::{
+    Interrupted, Sample, SimStatus, Telemetry, build_car, interrupt_requested, run_batch,
+    run_to_end,
+};
 
 /// Everything a finished run produced.
 pub struct RunResult {
@@ -69,7 +72,8 @@ pub fn resolve_control(scene: &Scene) -> anyhow::Result<Scene> {
 }
 
 /// Like [`run_scene`], with `setup` adding plugins and resources to the app first (a recorder, a
-/// replay feed), and the finished app returned so they can be read back.
+/// replay feed), and the finished app returned so they can be read back. A run that the
+/// [`crate::sim::Interrupt`] in force cut short is the error [`Interrupted`].
 pub fn run_scene_with(
     scene: &Scene,
     progress: impl FnMut(f64),
@@ -77,6 +81,9 @@ pub fn run_scene_with(
 ) -> anyhow::Result<(RunResult, App)> {
     let car = build_car(scene)?;
     let run = run_to_end(scene, car, progress, setup);
+    if interrupt_requested() {
+        return Err(Interrupted.into());
+    }
     let result = result_of(
         scene,
         run.telemetry,
@@ -91,7 +98,9 @@ pub fn run_scene_with(
 /// Runs many scenes to their ends as cars of one app each batch ([`run_batch`]: Bevy's and
 /// rapier's per-tick cost shared between them), each result the same as [`run_scene`]'s for that
 /// scene alone, in input order. A scene whose controller target must first be measured
-/// ([`resolve_control`]) has its passive circle run alone before the batch.
+/// ([`resolve_control`]) has its passive circle run alone before the batch. Once the
+/// [`crate::sim::Interrupt`] in force is requested, every scene's result is the error
+/// [`Interrupted`].
 pub fn run_scenes(scenes: &[Scene]) -> Vec<anyhow::Result<RunResult>> {
     let mut out: Vec<Option<anyhow::Result<RunResult>>> = Vec::with_capacity(scenes.len());
     let mut batch = Vec::new();
@@ -107,7 +116,11 @@ pub fn run_scenes(scenes: &[Scene]) -> Vec<anyhow::Result<RunResult>> {
         }
     }
     let resolved: Vec<Scene> = batch.iter().map(|(s, _)| s.clone()).collect();
-    for ((i, scene), run) in slots.into_iter().zip(resolved).zip(run_batch(batch)) {
+    let runs = run_batch(batch);
+    if interrupt_requested() {
+        return scenes.iter().map(|_| Err(Interrupted.into())).collect();
+    }
+    for ((i, scene), run) in slots.into_iter().zip(resolved).zip(runs) {
         out[i] = Some(Ok(result_of(
             &scene,
             run.telemetry,

@@ -1,12 +1,48 @@
 //! The CSV time series of a run: one row per sample, the same columns for `run` and replay export.
+//!
+//! The columns and each row's values are defined once, here: [`header`] names them and [`cells`]
+//! gives a sample's values as typed [`Cell`]s (a number with the decimals the CSV writes it with,
+//! or a label), which [`write_csv`] formats. Whatever else reads a run's telemetry column by
+//! column (the Python package's `RunResult.telemetry`) takes the same names and the same cells,
+//! so its columns are the CSV's, in the same order, with the same values.
 
 use std::io::Write;
 
 use crate::sim::Sample;
 use crate::vehicle::CORNER_NAMES;
 
+/// One value of a telemetry row, as the CSV holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    /// A number, in the unit its column's name says, written with `decimals` digits after the
+    /// point.
+    Number {
+        /// The value itself (not rounded).
+        value: f64,
+        /// Digits after the point in the CSV.
+        decimals: usize,
+    },
+    /// A state's label (an actuator's `open`, `slip+`, `stuck`, `slip-`).
+    Label(&'static str),
+}
+
+impl Cell {
+    /// The text the CSV writes for this cell.
+    pub fn text(&self) -> String {
+        match *self {
+            Cell::Number { value, decimals } => format!("{value:.decimals$}"),
+            Cell::Label(s) => s.to_string(),
+        }
+    }
+}
+
+/// Decimals of the time column.
+const TIME_DECIMALS: usize = 4;
+/// Decimals of every other number.
+const DECIMALS: usize = 6;
+
 /// The CSV's column names for a driveline with these shafts and actuators.
-fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
+pub fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
     let mut h: Vec<String> = [
         "t_s",
         "x_m",
@@ -55,25 +91,36 @@ fn header(shaft_names: &[String], actuator_names: &[String; 2]) -> Vec<String> {
     h
 }
 
-/// One sample as a CSV row, in [`header`]'s columns.
-fn row(s: &Sample) -> Vec<String> {
-    let f = |v: f64| format!("{v:.6}");
-    let mut r = vec![
-        format!("{:.4}", s.t_s),
-        f(s.x_m),
-        f(s.y_m),
-        f(s.heading_deg),
-        f(s.speed_kmh),
-        f(s.yaw_rate_degps),
-        f(s.lateral_accel_mps2),
-        f(s.sideslip_deg),
-        f(s.roll_deg),
-        f(s.command.target_speed_kmh),
-        f(s.command.steer_deg),
-        f(s.drive_torque_nm),
-    ];
+/// One sample's row, in [`header`]'s columns, into `out` (cleared first, so one buffer serves
+/// every row).
+pub fn cells(s: &Sample, out: &mut Vec<Cell>) {
+    let f = |value: f64| Cell::Number {
+        value,
+        decimals: DECIMALS,
+    };
+    out.clear();
+    out.push(Cell::Number {
+        value: s.t_s,
+        decimals: TIME_DECIMALS,
+    });
+    out.extend(
+        [
+            s.x_m,
+            s.y_m,
+            s.heading_deg,
+            s.speed_kmh,
+            s.yaw_rate_degps,
+            s.lateral_accel_mps2,
+            s.sideslip_deg,
+            s.roll_deg,
+            s.command.target_speed_kmh,
+            s.command.steer_deg,
+            s.drive_torque_nm,
+        ]
+        .map(f),
+    );
     for w in &s.wheels {
-        r.extend(
+        out.extend(
             [
                 w.omega_radps,
                 w.kappa,
@@ -88,16 +135,15 @@ fn row(s: &Sample) -> Vec<String> {
         );
     }
     for a in &s.actuators {
-        r.push(f(a.force_n));
-        r.push(f(a.torque_nm));
-        r.push(a.state.label().to_string());
-        r.push(f(a.slip_power_w));
+        out.push(f(a.force_n));
+        out.push(f(a.torque_nm));
+        out.push(Cell::Label(a.state.label()));
+        out.push(f(a.slip_power_w));
     }
-    r.extend(s.shafts_radps.iter().map(|v| f(*v)));
-    r.push(f(s.yaw_rate_ref_degps));
-    r.push(f(s.yaw_moment_demand_nm));
-    r.extend(s.wheels.iter().map(|w| f(w.mu_scale)));
-    r
+    out.extend(s.shafts_radps.iter().map(|v| f(*v)));
+    out.push(f(s.yaw_rate_ref_degps));
+    out.push(f(s.yaw_moment_demand_nm));
+    out.extend(s.wheels.iter().map(|w| f(w.mu_scale)));
 }
 
 /// Writes the whole series.
@@ -109,9 +155,36 @@ pub fn write_csv(
 ) -> ::csv::Result<()> {
     let mut w = ::csv::Writer::from_writer(out);
     w.write_record(header(shaft_names, actuator_names))?;
+    let mut row = Vec::new();
     for s in samples {
-        w.write_record(row(s))?;
+        cells(s, &mut row);
+        w.write_record(row.iter().map(Cell::text))?;
     }
     w.flush()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_has_a_cell_per_column_and_the_time_has_four_decimals() {
+        let shafts = vec!["a".to_string(), "b".to_string(), "c".to_string()];
+        let names = ["B1".to_string(), "B2".to_string()];
+        let sample = Sample {
+            t_s: 1.23456789,
+            shafts_radps: vec![1.0, 2.0, 3.0],
+            ..Sample::default()
+        };
+        let mut row = Vec::new();
+        cells(&sample, &mut row);
+        let h = header(&shafts, &names);
+        assert_eq!(row.len(), h.len());
+        assert_eq!(row[0].text(), "1.2346");
+        let state = h.iter().position(|c| c == "B1_state").unwrap();
+        assert_eq!(row[state], Cell::Label("open"));
+        let shaft_b = h.iter().position(|c| c == "shaft_b_radps").unwrap();
+        assert_eq!(row[shaft_b].text(), "2.000000");
+    }
 }

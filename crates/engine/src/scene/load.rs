@@ -48,7 +48,7 @@ pub struct SceneError {
     pub allowed: String,
 }
 
-pub(super) fn allowed_suffix(allowed: &str) -> String {
+pub(crate) fn allowed_suffix(allowed: &str) -> String {
     if allowed.is_empty() {
         String::new()
     } else {
@@ -59,6 +59,14 @@ pub(super) fn allowed_suffix(allowed: &str) -> String {
 /// The RON options scene files are read with (and may be written with).
 pub fn ron_options() -> Options {
     Options::default().with_default_extension(Extensions::IMPLICIT_SOME)
+}
+
+/// The scene as scene-file text: RON, pretty, in the dialect of [`ron_options`] (an `Option` as
+/// its bare value), which [`parse_scene`] reads back to the same scene.
+pub fn scene_text(scene: &Scene) -> String {
+    ron_options()
+        .to_string_pretty(scene, ron::ser::PrettyConfig::default())
+        .expect("a scene always serializes")
 }
 
 /// Reads, parses and validates a scene file; a relative tire file is resolved against the scene
@@ -73,7 +81,14 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         message: format!("cannot read the scene file: {e}"),
         allowed: String::new(),
     })?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    parse_scene_file(&text, path)
+}
+
+/// Parses and validates the text of the scene file `path` as [`load_scene`] does once it has read
+/// it: a relative tire file is resolved against `path`'s folder and the tire file is read.
+pub fn parse_scene_file(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    text_size(text, path)?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lexed = Lexed::new(text);
     let scene = parse_lexed(&lexed, path)?;
     let scene = with_files_from(scene, path.parent().unwrap_or(Path::new("")));

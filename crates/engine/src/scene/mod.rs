@@ -30,8 +30,10 @@ pub use crate::vehicle::{ControlMode, ControlSpec};
 pub use course::{CONE_RADIUS_M, CONE_SPACING_M, CarOutline, Cone, Course, Lane, Side};
 pub use driveline::upgrade_old_drivelines;
 pub use hints::{driveline_kinds, outcomes};
-pub(crate) use load::text_size;
-pub use load::{FILE_FIELD, SceneError, load_scene, parse_scene, ron_options};
+pub use load::{
+    FILE_FIELD, SceneError, load_scene, parse_scene, parse_scene_file, ron_options, scene_text,
+};
+pub(crate) use load::{allowed_suffix, text_size};
 pub use maneuvers::{
     DoubleLaneChange, LAUNCH_ACCEL_MPS2, LAUNCH_SETTLE_S, ManeuverKind, SineWithDwell,
     SlowlyIncreasingSteer, SteadyCircle, SteerDirection, StepSteer, launch_distance_m,

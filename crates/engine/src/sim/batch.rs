@@ -80,7 +80,8 @@ pub struct BatchRun {
 }
 
 /// Runs every (scene, car) to its end, the scenes of one physics step as cars of one app, and
-/// returns the runs in input order.
+/// returns the runs in input order. Once the [`super::Interrupt`] in force is requested the
+/// batch stops where it is: the cars still running (or waiting) come back cut short.
 pub fn run_batch(runs: Vec<(Scene, Car)>) -> Vec<BatchRun> {
     let mut groups: BTreeMap<Duration, Vec<(usize, SimSettings, Car)>> = BTreeMap::new();
     for (slot, (scene, car)) in runs.into_iter().enumerate() {
@@ -137,10 +138,15 @@ fn run_group(step: Duration, group: Vec<(usize, SimSettings, Car)>) -> Vec<(usiz
     let mut app = batch_app(step, group, slots);
     let start = Instant::now();
     let mut stepping_from: Option<Instant> = None;
+    let mut interrupted = false;
     loop {
         app.update();
         let batch = app.world().resource::<BatchSlots>();
         if batch.waiting.is_empty() && batch.running == 0 {
+            break;
+        }
+        if super::interrupt::requested() {
+            interrupted = true;
             break;
         }
         stepping_from.get_or_insert_with(Instant::now);
@@ -162,7 +168,11 @@ fn run_group(step: Duration, group: Vec<(usize, SimSettings, Car)>) -> Vec<(usiz
     names
         .into_iter()
         .map(|(slot, actuator_names)| {
-            let (telemetry, status, ticks) = finished[slot].take().expect("the car finished");
+            // Only an interrupted batch leaves cars unfinished; their runs are cut short.
+            let (telemetry, status, ticks) = finished[slot].take().unwrap_or_else(|| {
+                assert!(interrupted, "car {slot} of the batch did not finish");
+                Default::default()
+            });
             let run = BatchRun {
                 telemetry,
                 status,

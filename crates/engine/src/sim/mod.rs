@@ -14,6 +14,9 @@
 //! command, surface and run (settings, clock, status, telemetry) on its entity in place of the
 //! single-car app's resources, and the same per-run functions.
 //!
+//! An [`Interrupt`] requested from outside (the Python package's Ctrl-C) ends the headless and
+//! batch runs started under it at their next update.
+//!
 //! In `PreUpdate`, `Restart` starts runs and the hook `RunStarted` follows it (a recorder opens a
 //! segment on the [`RunStarted`] message). Features outside sim join the hooks from their own
 //! plugins; sim never names their systems. The fixed-step schedules run single-threaded with
@@ -21,6 +24,7 @@
 //! could change a result and that nothing orders make the app fail to start, in every test.
 
 mod batch;
+mod interrupt;
 mod maneuver;
 mod plugin;
 mod restart;
@@ -31,6 +35,8 @@ mod stop;
 mod telemetry;
 
 pub use batch::{BATCH_CARS, BatchRun, batch_headless_app, run_batch};
+pub(crate) use interrupt::requested as interrupt_requested;
+pub use interrupt::{Interrupt, Interrupted};
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};

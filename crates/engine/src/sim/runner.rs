@@ -85,8 +85,9 @@ pub struct FinishedRun {
     pub actuator_names: [String; 2],
 }
 
-/// Runs a headless app to the end of its run. `progress` is called with the fraction done after
-/// every update.
+/// Runs a headless app to the end of its run, or until the [`super::Interrupt`] in force is
+/// requested (then the run is cut short where it is). `progress` is called with the fraction
+/// done after every update.
 pub fn run_to_end(
     scene: &Scene,
     car: Car,
@@ -110,7 +111,7 @@ pub fn run_to_end(
         app.update();
         let world = app.world();
         let tick = world.resource::<SimClock>().tick;
-        if world.resource::<SimStatus>().finished {
+        if world.resource::<SimStatus>().finished || super::interrupt::requested() {
             break;
         }
         stepping_from.get_or_insert((Instant::now(), tick));

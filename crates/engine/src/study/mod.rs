@@ -202,6 +202,29 @@ pub fn run(name: &str, out_dir: &Path) -> anyhow::Result<StudyOutput> {
     Ok(out)
 }
 
+/// Runs the named studies in the order given (every study, in [`STUDIES`]' order, when `names`
+/// is empty), writing their files under `out_dir`; `each` sees each study's output as it
+/// finishes. Returns what `tvdsim paper --json` prints: an object of each study's JSON by name.
+/// An unknown name fails when its turn comes, naming the known ones.
+pub fn run_studies(
+    names: &[String],
+    out_dir: &Path,
+    mut each: impl FnMut(&StudyOutput),
+) -> anyhow::Result<serde_json::Value> {
+    let names: Vec<&str> = if names.is_empty() {
+        STUDIES.iter().map(|st| st.name).collect()
+    } else {
+        names.iter().map(String::as_str).collect()
+    };
+    let mut obj = serde_json::Map::new();
+    for name in names {
+        let out = run(name, out_dir)?;
+        each(&out);
+        obj.insert(out.name.to_string(), out.json);
+    }
+    Ok(serde_json::Value::Object(obj))
+}
+
 /// Flattens JSON rows into CSV: nested arrays become `key_0`, `key_1`, ...
 fn write_rows_csv(rows: &[serde_json::Value], path: &Path) -> anyhow::Result<()> {
     fn cells(v: &serde_json::Value, key: &str, out: &mut Vec<(String, String)>) {

@@ -3,6 +3,11 @@
 //! cores (or in shards on a cluster, [`Shard`]) into one results table ([`results_csv`]), kept
 //! in a sweep folder ([`SweepDir`]) chunk by chunk so a killed sweep resumes where it stopped.
 //!
+//! [`run_points`] runs the points in memory instead (the Python package's `tvdsim.sweep`), the
+//! same rows a folder gets; [`results_table`] is the results table cell by cell, which
+//! [`results_csv`] writes. [`set_parameters`] sets parameters of one scene by the same paths, with
+//! the same checks and messages (`Scene.with_params` in Python).
+//!
 //! # Plan files
 //!
 //! A plan is read by [`load_plan`] (or [`parse_plan`]) into a [`SweepPlan`], whose
@@ -67,6 +72,7 @@ mod plan;
 mod plot;
 mod point;
 mod run;
+mod set;
 mod shard;
 mod store;
 mod table;
@@ -78,7 +84,8 @@ mod tests;
 pub use plan::{Combine, Distribution, MAX_POINTS, PlanError, SweepPlan, load_plan, parse_plan};
 pub use plot::{PlotAxes, ResultsTable, plot_results, read_results};
 pub use point::{ParameterValue, SweepPoint, scene_hash};
-pub use run::{ShardRun, run_shard};
+pub use run::{ShardRun, run_points, run_shard};
+pub use set::{ParameterError, parameter_at, set_parameters};
 pub use shard::Shard;
 pub use store::{Coverage, PlanRecord, PlannedPoint, SweepDir, coverage, index_ranges};
-pub use table::{ResultRow, results_csv};
+pub use table::{ResultCell, ResultRow, results_csv, results_table};

@@ -66,6 +66,36 @@ pub fn run_shard(
         .collect();
     let total = mine.len();
     progress(resumed, total);
+    let new_rows = run_chunks(&todo, |chunk, done| {
+        dir.write_part(shard, chunk)?;
+        progress(resumed + done, total);
+        Ok(())
+    })?;
+    let ran = new_rows.len();
+    rows.extend(new_rows.iter().cloned());
+    rows.sort_by_key(|r| r.index);
+    Ok((ShardRun { rows, resumed, ran }, new_rows))
+}
+
+/// Runs every point on all cores, as [`run_shard`] runs a shard's but keeping the rows in memory
+/// (no sweep folder): the rows by index, each the one `tvdsim sweep` writes for that point. Under
+/// a requested [`crate::sim::Interrupt`] it stops at the next chunk with the error
+/// [`crate::sim::Interrupted`].
+pub fn run_points(points: &[SweepPoint]) -> anyhow::Result<Vec<ResultRow>> {
+    let todo: Vec<&SweepPoint> = points.iter().collect();
+    let mut rows = run_chunks(&todo, |_, _| Ok(()))?;
+    rows.sort_by_key(|r| r.index);
+    Ok(rows)
+}
+
+/// Runs the points chunk by chunk on all cores, handing each finished chunk's rows (in the
+/// chunk's order) to `chunk_done`, with the count of rows done so far, before the next starts;
+/// all the rows at the end. A chunk cut short by a requested [`crate::sim::Interrupt`] is not
+/// handed on (its rows are the runs' errors): the call ends with [`crate::sim::Interrupted`].
+fn run_chunks(
+    todo: &[&SweepPoint],
+    mut chunk_done: impl FnMut(&[ResultRow], usize) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<ResultRow>> {
     // At least two chunks per worker, so that a sweep killed part way has kept its first ones;
     // at most a full batch per worker.
     let threads = rayon::current_num_threads().max(1);
@@ -86,12 +116,12 @@ pub fn run_shard(
                     .collect::<Vec<_>>()
             })
             .collect();
-        dir.write_part(shard, &done)?;
+        if crate::sim::interrupt_requested() {
+            return Err(crate::sim::Interrupted.into());
+        }
+        let start = new_rows.len();
         new_rows.extend(done);
-        progress(resumed + new_rows.len(), total);
+        chunk_done(&new_rows[start..], new_rows.len())?;
     }
-    let ran = new_rows.len();
-    rows.extend(new_rows.iter().cloned());
-    rows.sort_by_key(|r| r.index);
-    Ok((ShardRun { rows, resumed, ran }, new_rows))
+    Ok(new_rows)
 }

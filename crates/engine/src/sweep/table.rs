@@ -96,11 +96,45 @@ fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
     }
 }
 
-/// The results table of some rows as CSV text: the columns `index`, `hash`, the swept parameters
-/// (in `parameters` order), then every other column in the order it first appears going through
-/// the rows by index; one row per point, by index. The same rows give the same bytes however they
-/// were split into shards or chunks.
-pub fn results_csv(parameters: &[String], rows: &[ResultRow]) -> anyhow::Result<String> {
+/// One cell of the results table as the rows hold it; [`ResultCell::text`] is what
+/// [`results_csv`] writes, and the Python package reads the same cells.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ResultCell<'a> {
+    /// The point's index.
+    Index(usize),
+    /// The point's scene hash.
+    Hash(&'a str),
+    /// A swept parameter's value.
+    Parameter(&'a ParameterValue),
+    /// A field of the run's summary (or its `error`), as JSON: a number, a text, a flag or null.
+    Summary(&'a Value),
+    /// Nothing: a column this row has no value for.
+    Empty,
+}
+
+impl ResultCell<'_> {
+    /// The cell as CSV text: numbers in their shortest round-trip form, text as it is, nothing for
+    /// null or an empty cell.
+    pub fn text(&self) -> String {
+        match *self {
+            ResultCell::Index(i) => i.to_string(),
+            ResultCell::Hash(h) => h.to_string(),
+            ResultCell::Parameter(v) => v.to_string(),
+            ResultCell::Summary(Value::Null) | ResultCell::Empty => String::new(),
+            ResultCell::Summary(Value::String(s)) => s.clone(),
+            ResultCell::Summary(other) => other.to_string(),
+        }
+    }
+}
+
+/// The results table of some rows: the column names `index`, `hash`, the swept parameters (in
+/// `parameters` order), then every other column in the order it first appears going through the
+/// rows by index; and one row of cells per point, by index, a cell per column. The same rows give
+/// the same table however they were split into shards or chunks.
+pub fn results_table<'a>(
+    parameters: &[String],
+    rows: &'a [ResultRow],
+) -> (Vec<String>, Vec<Vec<ResultCell<'a>>>) {
     let mut rows: Vec<&ResultRow> = rows.iter().collect();
     rows.sort_by_key(|r| r.index);
     let mut columns: Vec<String> = Vec::new();
@@ -111,33 +145,36 @@ pub fn results_csv(parameters: &[String], rows: &[ResultRow]) -> anyhow::Result<
             }
         }
     }
-    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["index".to_string(), "hash".to_string()];
     header.extend(parameters.iter().cloned());
     header.extend(columns.iter().cloned());
-    w.write_record(&header)?;
-    for r in rows {
-        let mut record = vec![r.index.to_string(), r.hash.clone()];
-        for p in parameters {
-            let v = r.values.iter().find(|(k, _)| k == p);
-            record.push(v.map(|(_, v)| v.to_string()).unwrap_or_default());
-        }
-        for c in &columns {
-            let v = r.cells.iter().find(|(k, _)| k == c);
-            record.push(v.map(|(_, v)| cell_text(v)).unwrap_or_default());
-        }
-        w.write_record(&record)?;
-    }
-    Ok(String::from_utf8(w.into_inner()?)?)
+    let table = rows
+        .into_iter()
+        .map(|r| {
+            let mut record = vec![ResultCell::Index(r.index), ResultCell::Hash(&r.hash)];
+            for p in parameters {
+                let v = r.values.iter().find(|(k, _)| k == p);
+                record.push(v.map_or(ResultCell::Empty, |(_, v)| ResultCell::Parameter(v)));
+            }
+            for c in &columns {
+                let v = r.cells.iter().find(|(k, _)| k == c);
+                record.push(v.map_or(ResultCell::Empty, |(_, v)| ResultCell::Summary(v)));
+            }
+            record
+        })
+        .collect();
+    (header, table)
 }
 
-/// A cell as CSV text: numbers in their shortest round-trip form, text as it is, nothing for null.
-fn cell_text(v: &Value) -> String {
-    match v {
-        Value::Null => String::new(),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
+/// The results table of some rows ([`results_table`]) as CSV text.
+pub fn results_csv(parameters: &[String], rows: &[ResultRow]) -> anyhow::Result<String> {
+    let (header, table) = results_table(parameters, rows);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&header)?;
+    for record in table {
+        w.write_record(record.iter().map(ResultCell::text))?;
     }
+    Ok(String::from_utf8(w.into_inner()?)?)
 }
 
 #[cfg(test)]

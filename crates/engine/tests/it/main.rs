@@ -9,6 +9,7 @@ mod batch;
 mod driveline_run;
 mod fuzz;
 mod fuzz_regressions;
+mod interrupt;
 mod layers;
 mod maneuver_kinds;
 mod scene_docs;

@@ -102,3 +102,28 @@ fn an_unreadable_plan_names_its_file() {
         "{e}"
     );
 }
+
+#[test]
+fn set_parameters_makes_the_scene_of_the_plan_point_with_those_values() {
+    use tvdsim_engine::sweep::{parse_plan, set_parameters};
+    let base = repo("scenes/paper/rav_b1_no_steer.ron");
+    let text = format!(
+        r#"Sweep(base: "{}", parameters: [(path: "driveline.kind", values: ["SPC-TVD"]), (path: "vehicle.cg_to_front_axle_m", values: [1.2]), (path: "maneuver.actuator1_n.points.0.1", values: [6000])])"#,
+        base.display()
+    );
+    let plan = parse_plan(&text, &repo("it.sweep.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let points = plan.points().unwrap();
+    assert_eq!(points.len(), 1);
+    // The values in another order: the kind still goes first.
+    let mut values = points[0].values.clone();
+    values.reverse();
+    let scene = set_parameters(plan.base(), &values).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene, points[0].scene);
+    assert_eq!(
+        values[0],
+        (
+            "maneuver.actuator1_n.points.0.1".to_string(),
+            ParameterValue::Number(6000.0)
+        )
+    );
+}

@@ -12,7 +12,7 @@ use super::combine::Assignment;
 use super::{Block, Parameter, PlanError, SweepPlan};
 
 /// A value as the plan writes it.
-pub(super) fn show(v: &ParameterValue) -> String {
+pub(in crate::sweep) fn show(v: &ParameterValue) -> String {
     match v {
         ParameterValue::Number(x) => x.to_string(),
         ParameterValue::Text(s) => format!("{s:?}"),
