@@ -58,13 +58,12 @@ impl Interrupt {
         work()
     }
 
-    /// Runs `work` on a rayon thread pool of its own, as many threads as rayon's global one,
-    /// each with this interrupt in force, so the parallel runs of a sweep or a study stop too.
+    /// Runs `work` on a rayon thread pool of its own, as many threads as rayon's global one
+    /// would have (`RAYON_NUM_THREADS`, else one per core), each with this interrupt in force, so the parallel runs of a sweep or a study stop too.
     /// Fails only when the pool's threads cannot be started.
     pub fn scope_parallel<R: Send>(&self, work: impl FnOnce() -> R + Send) -> anyhow::Result<R> {
         let for_threads = self.clone();
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(rayon::current_num_threads())
             .thread_name(|i| format!("tvdsim-{i}"))
             .start_handler(move |_| {
                 CURRENT.with(|c| *c.borrow_mut() = Some(for_threads.clone()));

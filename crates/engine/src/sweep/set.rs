@@ -24,8 +24,9 @@ pub struct ParameterError {
 
 /// `scene` with each `(path, value)` set, as a plan's point sets its values into its base: the
 /// driveline's kind first (it resets the driveline's other fields), each value checked against
-/// its field's type as it is set, then the whole scene validated like a scene file. A relative
-/// tire file is taken as it is (relative to the working folder).
+/// its field's type as it is set, then the whole scene validated like a scene file, and a tire
+/// file it now names read. A relative tire file is taken as it is (relative to the working
+/// folder).
 pub fn set_parameters(
     scene: &Scene,
     parameters: &[(String, ParameterValue)],
@@ -71,7 +72,7 @@ pub fn set_parameters(
             ))
         })?;
     }
-    paths::to_valid_scene(&tree).map_err(|problem| {
+    let out = paths::to_valid_scene(&tree).map_err(|problem| {
         let (field, message, allowed) = match problem {
             SceneProblem::Type(m) => (String::new(), m, String::new()),
             SceneProblem::Range {
@@ -102,7 +103,22 @@ pub fn set_parameters(
             message: format!("the scene is not valid with these values{about}: {message}"),
             allowed,
         }
-    })
+    })?;
+    if out.tire.file.is_some()
+        && out.tire.file != scene.tire.file
+        && let Err(e) = out.tire.coefficients()
+    {
+        let path = resolved
+            .iter()
+            .find(|(_, r, _)| r.0 == ["tire", "file"])
+            .map_or_else(|| "tire.file".to_string(), |(p, _, _)| p.clone());
+        return Err(ParameterError {
+            path,
+            message: e.to_string(),
+            allowed: "a readable MF-Tyre 5.x property file (.tir)".to_string(),
+        });
+    }
+    Ok(out)
 }
 
 /// The value at a parameter path of `scene` (the paths of [`set_parameters`]), as the scene's
@@ -172,6 +188,20 @@ mod tests {
         assert!(e.message.contains("does not fit the field"), "{e}");
         let e = set_parameters(&Scene::default(), &[num("vehicle.mass_kg", f64::NAN)]).unwrap_err();
         assert!(e.message.contains("not finite"), "{e}");
+    }
+
+    #[test]
+    fn a_tire_file_that_does_not_read_is_refused_at_its_parameter() {
+        let e = set_parameters(
+            &Scene::default(),
+            &[(
+                "tire.file".into(),
+                ParameterValue::Text("no/such.tir".into()),
+            )],
+        )
+        .unwrap_err();
+        assert_eq!(e.path, "tire.file");
+        assert!(e.message.contains("no/such.tir"), "{e}");
     }
 
     #[test]
