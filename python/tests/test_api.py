@@ -7,11 +7,10 @@ value for value."""
 from __future__ import annotations
 
 import csv
-import io
 import json
 import math
-import os
 import pickle
+import re
 import signal
 import subprocess
 import sys
@@ -26,7 +25,7 @@ import pytest
 import tvdsim
 
 REPO = Path(__file__).resolve().parents[2]
-#: A short scene with both brakes' columns and a slip: B1 at 7200 N from 0.2 s, 10 s.
+#: A short scene whose brake slips: the Rav-TVD, B1 at 7200 N from 0.2 s, 5 s after the launch.
 PAPER_B1 = REPO / "scenes/paper/rav_b1_no_steer.ron"
 #: A short maneuver scene with metrics.
 STEP_STEER = REPO / "scenes/maneuvers/step_steer.ron"
@@ -60,7 +59,7 @@ def test_with_params_sets_the_sweep_plans_paths_and_leaves_the_scene_as_it_was()
     assert changed.get("vehicle.cg_to_front_axle_m") == 1.2
     assert base.get("driveline.i_sl") == 1.5  # the paper's
     assert changed != base
-    # A list element by number, a text value, and the driveline's kind with its defaults.
+    # A list element by number, and the driveline's kind (a text) with its defaults.
     assert base.with_params({"maneuver.actuator1_n.points.0.1": 6000}).get(
         "maneuver.actuator1_n.points.0.1"
     ) == 6000.0
@@ -68,7 +67,7 @@ def test_with_params_sets_the_sweep_plans_paths_and_leaves_the_scene_as_it_was()
     assert od.driveline == "OD"
 
 
-def test_with_params_gives_the_scene_a_sweep_point_runs(tmp_path):
+def test_with_params_gives_the_scene_a_sweep_point_runs():
     plan = {
         "base": str(PAPER_B1),
         "parameters": [{"path": "driveline.i_sl", "values": [1.4]}],
@@ -394,32 +393,43 @@ def test_an_unknown_study_is_a_value_error_naming_the_known_ones():
 
 # ---- Ctrl-C --------------------------------------------------------------------------------
 
-LONG_SWEEP = textwrap.dedent(
-    """
-    import sys, time, tvdsim
-    plan = {{
-        "base": {base!r},
-        "parameters": [
-            {{"path": "driveline.i_sl", "linear": (1.2, 1.8, 400)}},
-            {{"path": "duration_s", "values": [120.0]}},
-            {{"path": "output.sample_every_s", "values": [0.5]}},
-        ],
-    }}
-    print("started", flush=True)
-    start = time.perf_counter()
-    try:
-        tvdsim.sweep(plan)
-    except KeyboardInterrupt:
-        print(f"interrupted after {{time.perf_counter() - start:.2f}} s", flush=True)
-        raise
-    print("finished", flush=True)
-    """
-)
+#: Calls that take many seconds on any machine: 400 points of a 120 s scene (13 simulated hours)
+#: on all cores, and one scene of an hour.
+LONG_CALLS = {
+    "sweep": """
+        tvdsim.sweep({{
+            "base": {base!r},
+            "parameters": [
+                {{"path": "driveline.i_sl", "linear": (1.2, 1.8, 400)}},
+                {{"path": "duration_s", "values": [120.0]}},
+                {{"path": "output.sample_every_s", "values": [0.5]}},
+            ],
+        }})
+    """,
+    "run": """
+        tvdsim.run(tvdsim.load_scene({base!r}).with_params(
+            {{"duration_s": 3600.0, "output.sample_every_s": 1.0}}
+        ))
+    """,
+}
+
+SCRIPT = """
+import time, tvdsim
+print("started", flush=True)
+start = time.perf_counter()
+try:
+{call}
+except KeyboardInterrupt:
+    print(f"interrupted after {time.perf_counter() - start:.2f} s", flush=True)
+    raise
+print("finished", flush=True)
+"""
 
 
-def test_ctrl_c_stops_a_long_sweep_with_keyboard_interrupt():
-    # 400 points of a 120 s scene: 13 simulated hours, many seconds of work on any machine.
-    script = LONG_SWEEP.format(base=str(PAPER_B1))
+@pytest.mark.parametrize("call", sorted(LONG_CALLS))
+def test_ctrl_c_stops_a_long_call_with_keyboard_interrupt(call):
+    body = textwrap.indent(textwrap.dedent(LONG_CALLS[call]).format(base=str(PAPER_B1)), "    ")
+    script = SCRIPT.replace("{call}", body)
     child = subprocess.Popen(
         [sys.executable, "-c", script],
         stdout=subprocess.PIPE,
@@ -433,7 +443,8 @@ def test_ctrl_c_stops_a_long_sweep_with_keyboard_interrupt():
     out, err = child.communicate(timeout=60)
     stopped_in = time.perf_counter() - sent
     assert "finished" not in out
-    assert "interrupted after" in out, err
-    assert "KeyboardInterrupt" in err
+    assert re.search(r"interrupted after \d+\.\d\d s", out), (out, err)
+    assert err.rstrip().endswith("KeyboardInterrupt"), err
+    assert "panicked" not in err
     assert child.returncode != 0
     assert stopped_in < 5.0, f"it took {stopped_in:.2f} s to stop"
