@@ -1,7 +1,7 @@
 //! End-to-end tests of the `tvdsim` binary, one test binary (it links once): the command line, bad
 //! input and exit codes, sweeps, replays, the maneuver table, MCAP read back by an independent
-//! reader, and the real window under Xvfb. The engine's own integration tests are in
-//! `crates/engine/tests`.
+//! reader, the Python package's own tests (pytest, against this binary), and the real window under
+//! Xvfb. The engine's own integration tests are in `crates/engine/tests`.
 
 mod common;
 
@@ -9,6 +9,7 @@ mod bad_input;
 mod cli;
 mod maneuvers;
 mod mcap;
+mod python;
 mod replay;
 mod sweep;
 #[cfg(feature = "window")]
