@@ -190,6 +190,7 @@ fn drive_with_a_reset_and_a_driveline_change() -> Replay {
             actuator_n: [a1, 0.0],
             throttle: None,
             yaw_control: false,
+            ..DriveCommand::default()
         });
         for _ in 0..updates {
             app.update();
@@ -349,6 +350,7 @@ fn a_ten_minute_drive_is_a_few_megabytes() {
             actuator_n: [if (k / 50) % 2 == 0 { 0.0 } else { 7200.0 }, 0.0],
             throttle: None,
             yaw_control: false,
+            ..DriveCommand::default()
         });
         app.update();
     }

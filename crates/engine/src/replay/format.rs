@@ -1,19 +1,23 @@
-//! The replay file format (version 3), little-endian throughout:
+//! The replay file format (version 4), little-endian throughout:
 //!
 //! ```text
 //! magic "TVDSIMRP" | format version u32 | header length u32 | header (JSON: tool version, sample
 //! interval in ticks, and per segment its full scene, what started it, the tick playback starts
 //! at and the tick it ended) | per segment: command count u64, commands (tick u64, target km/h
 //! f64, steer deg f64, actuator forces 2 x f64, flag byte u8 (bit 0: a throttle is given, bit 1:
-//! the yaw controller is on) + throttle f64), sample count u64, samples (tick u64 + 12 x f64) |
-//! CRC-32 of everything before it | end marker "TVDSIMEN"
+//! the yaw controller is on, bit 2: a yaw-moment request follows, bit 3: a drive torque
+//! follows) + throttle f64 [+ yaw moment N m f64 if bit 2] [+ drive torque N m f64 if bit 3]),
+//! sample count u64, samples (tick u64 + 12 x f64) | CRC-32 of everything before it | end marker
+//! "TVDSIMEN"
 //! ```
 //!
 //! A drive is a list of segments: each starts a fresh run of its scene (the start, a reset, new
 //! parameters or driveline from the UI, a loaded scene), so a drive with resets re-simulates as
 //! one fresh run per segment. Commands are stored only when they change, so a long drive stays
-//! small. Version 1 files (one segment, header with a single scene) and version 2 files (the old
-//! driveline form) are still read, and re-simulate bit for bit.
+//! small. Version 1 files (one segment, header with a single scene), version 2 files (the old
+//! driveline form) and version 3 files (no yaw-moment request or drive torque: every command
+//! record 49 bytes, only bits 0 and 1 of its flag byte read) are still read, and re-simulate bit
+//! for bit.
 //!
 //! A file is accepted only whole: a wrong magic (foreign file), a newer version, a short read
 //! anywhere (truncation), a bad checksum (corruption) or trailing bytes are each reported with the
@@ -33,9 +37,13 @@ use crate::vehicle::DriveCommand;
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
 /// The last 8 bytes of every complete replay file (after the CRC-32).
 pub const END: &[u8; 8] = b"TVDSIMEN";
-/// 3: the scene's driveline in the tagged form (`kind` and that kind's fields); 1 and 2 hold the
-/// old form (`kind`, `params`), converted on reading.
-pub const FORMAT_VERSION: u32 = 3;
+/// 4: a command may carry a yaw-moment request and a drive torque (`DriveCommand::yaw_moment_nm`,
+/// `drive_torque_nm`: flag bits 2 and 3, each with its value after the throttle), so a build
+/// that does not know them refuses the file instead of misreading its records; 3: the scene's
+/// driveline in the tagged form (`kind` and that kind's fields); 1 and 2 hold the old form
+/// (`kind`, `params`), converted on reading.
+pub const FORMAT_VERSION: u32 = 4;
+/// The smallest command record (no yaw moment, no drive torque), the only size before version 4.
 const COMMAND_BYTES: usize = 8 + 4 * 8 + 1 + 8;
 const SAMPLE_BYTES: usize = 8 + SAMPLE_FIELDS * 8;
 /// Number of `f64` values in each verification sample (see [`SAMPLE_NAMES`]).
@@ -187,7 +195,8 @@ impl Replay {
         Self::from_bytes(&bytes, path)
     }
 
-    /// Parses a whole replay file (version 1 or 2); `path` is only named in errors. Any flaw
+    /// Parses a whole replay file (version 1 to [`FORMAT_VERSION`]); `path` is only named in
+    /// errors. Any flaw
     /// (wrong magic, newer version, truncation, bad checksum, trailing bytes) is an error with its
     /// byte offset.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ReplayError> {
@@ -259,7 +268,7 @@ impl Replay {
         }
         let mut segments = Vec::with_capacity(header.segments.len().min(1024));
         for seg in header.segments {
-            let (commands, samples) = r.records()?;
+            let (commands, samples) = r.records(version)?;
             segments.push(Segment {
                 header: seg,
                 commands,
@@ -333,8 +342,16 @@ const FLAG_THROTTLE: u8 = 1;
 /// Bit of the command's flag byte: the yaw-rate controller drives the actuators. Files written
 /// before it existed have only 0 or 1 in the byte, so they read as off, unchanged.
 const FLAG_YAW_CONTROL: u8 = 2;
+/// Bit of the command's flag byte (version 4 on): a yaw-moment request follows the throttle.
+const FLAG_YAW_MOMENT: u8 = 4;
+/// Bit of the command's flag byte (version 4 on): a drive torque follows (after the yaw moment,
+/// when there is one).
+const FLAG_DRIVE_TORQUE: u8 = 8;
+/// Every bit a version 4 flag byte may have; another is a file this build cannot read.
+const FLAGS_V4: u8 = FLAG_THROTTLE | FLAG_YAW_CONTROL | FLAG_YAW_MOMENT | FLAG_DRIVE_TORQUE;
 
-/// The command's flag byte: [`FLAG_THROTTLE`] and [`FLAG_YAW_CONTROL`].
+/// The command's flag byte: [`FLAG_THROTTLE`], [`FLAG_YAW_CONTROL`], [`FLAG_YAW_MOMENT`] and
+/// [`FLAG_DRIVE_TORQUE`].
 fn flag_byte(c: &DriveCommand) -> u8 {
     let mut flags = 0;
     if c.throttle.is_some() {
@@ -342,6 +359,12 @@ fn flag_byte(c: &DriveCommand) -> u8 {
     }
     if c.yaw_control {
         flags |= FLAG_YAW_CONTROL;
+    }
+    if c.yaw_moment_nm.is_some() {
+        flags |= FLAG_YAW_MOMENT;
+    }
+    if c.drive_torque_nm.is_some() {
+        flags |= FLAG_DRIVE_TORQUE;
     }
     flags
 }
@@ -360,6 +383,9 @@ fn write_records(b: &mut Vec<u8>, commands: &[(u64, DriveCommand)], samples: &[S
         }
         b.push(flag_byte(c));
         b.extend_from_slice(&c.throttle.unwrap_or(0.0).to_le_bytes());
+        for v in [c.yaw_moment_nm, c.drive_torque_nm].into_iter().flatten() {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
     }
     b.extend_from_slice(&(samples.len() as u64).to_le_bytes());
     for s in samples {
@@ -417,15 +443,35 @@ impl<'a> Reader<'a> {
         ))
     }
 
-    /// One segment's commands and samples.
-    fn records(&mut self) -> Result<Records, ReplayError> {
+    /// One segment's commands and samples, in a file of format `version`.
+    fn records(&mut self, version: u32) -> Result<Records, ReplayError> {
         let n = self.count("the command count", COMMAND_BYTES)?;
         let mut commands = Vec::with_capacity(n);
         for _ in 0..n {
             let tick = self.u64("a command tick")?;
             let [target_speed_kmh, steer_deg, a1, a2] = [0; 4].map(|_| self.f64("a command"));
+            let flags_at = self.pos;
             let flags = self.take(1, "a throttle flag")?[0];
             let throttle = self.f64("a throttle")?;
+            // Before version 4 a record is always 49 bytes and only bits 0 and 1 were written:
+            // the byte is read exactly as those builds read it.
+            let (yaw_moment_nm, drive_torque_nm) = if version >= 4 {
+                if flags & !FLAGS_V4 != 0 {
+                    return Err(self.error(
+                        flags_at,
+                        format!(
+                            "command flag byte {flags:#04x} has unknown bits (allowed: bits 0 to                              3, {FLAGS_V4:#04x})"
+                        ),
+                    ));
+                }
+                let mut optional =
+                    |bit: u8, what: &str| (flags & bit != 0).then(|| self.f64(what)).transpose();
+                let moment = optional(FLAG_YAW_MOMENT, "a yaw-moment request")?;
+                let torque = optional(FLAG_DRIVE_TORQUE, "a drive torque")?;
+                (moment, torque)
+            } else {
+                (None, None)
+            };
             commands.push((
                 tick,
                 DriveCommand {
@@ -434,6 +480,8 @@ impl<'a> Reader<'a> {
                     actuator_n: [a1?, a2?],
                     throttle: (flags & FLAG_THROTTLE != 0).then_some(throttle),
                     yaw_control: flags & FLAG_YAW_CONTROL != 0,
+                    yaw_moment_nm,
+                    drive_torque_nm,
                 },
             ));
         }

@@ -45,5 +45,6 @@ pub use tire::{
     tire_fit_warnings,
 };
 pub use validate::{
-    FieldError, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEP_S, MAX_TICKS, MIN_STEP_S, validate_scene,
+    FieldError, MAX_ACTUATOR_FORCE_N, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEER_DEG, MAX_STEP_S,
+    MAX_TARGET_SPEED_KMH, MAX_TICKS, MIN_STEP_S, validate_scene,
 };

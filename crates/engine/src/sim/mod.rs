@@ -14,6 +14,10 @@
 //! command, surface and run (settings, clock, status, telemetry) on its entity in place of the
 //! single-car app's resources, and the same per-run functions.
 //!
+//! [`Stepper`] drives one car from outside, tick by tick, with the commands a caller gives (a
+//! Python controller, a Gymnasium environment); [`BatchStepper`] many, in one app on the batch's
+//! sets. Both give what a headless run with the same commands gives, bit for bit.
+//!
 //! In `PreUpdate`, `Restart` starts runs and the hook `RunStarted` follows it (a recorder opens a
 //! segment on the [`RunStarted`] message). Features outside sim join the hooks from their own
 //! plugins; sim never names their systems. The fixed-step schedules run single-threaded with
@@ -21,21 +25,28 @@
 //! could change a result and that nothing orders make the app fail to start, in every test.
 
 mod batch;
+mod batch_stepper;
 mod maneuver;
 mod plugin;
 mod restart;
 mod runner;
 mod settings;
 mod source;
+mod stepper;
 mod stop;
 mod telemetry;
 
 pub use batch::{BATCH_CARS, BatchRun, batch_headless_app, run_batch};
+pub use batch_stepper::{BatchCar, BatchStepper};
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
 pub use runner::{FinishedRun, build_car, headless_app, run_to_end};
 pub use settings::{SimClock, SimSettings, StopAtTick};
 pub use source::{CommandSource, maneuver_command};
+pub use stepper::{
+    Actuators, CommandError, Drive, StepCommand, StepError, StepOutcome, Stepper,
+    check_drive_command,
+};
 pub use stop::{SPIN_SIDESLIP_DEG, SimStatus};
 pub use telemetry::{ActuatorSample, EnergyTally, Sample, Telemetry, WheelSample, sample_car};

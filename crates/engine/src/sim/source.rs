@@ -31,6 +31,8 @@ pub fn maneuver_command(m: &ManeuverSpec, t_s: f64) -> DriveCommand {
         actuator_n: [m.actuator1_n.value_at(t_s), m.actuator2_n.value_at(t_s)],
         throttle: None,
         yaw_control: false,
+        yaw_moment_nm: None,
+        drive_torque_nm: None,
     }
 }
 

@@ -255,9 +255,10 @@ pub fn tires_and_driveline_step(
     let rot = tf.rotation.as_dquat();
     let com = tf.translation.as_dvec3();
     let forward_speed = dvec(vel.linear).dot(rot * DVec3::X);
-    car.drive_torque_nm = match command.throttle {
-        Some(f) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
-        None => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
+    car.drive_torque_nm = match (command.drive_torque_nm, command.throttle) {
+        (Some(t), _) => t.clamp(-p.max_drive_torque_nm, p.max_drive_torque_nm),
+        (None, Some(f)) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
+        (None, None) => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
     };
     let (wheelbase_m, track_m) = (p.wheelbase_m, p.track_m);
     let (steer, headings) = car
@@ -321,6 +322,11 @@ pub fn tires_and_driveline_step(
     let actuator_n = if command.yaw_control {
         let input = control_input(car, vel, forward_speed, command.steer_deg, dt);
         car.yaw_control.step(&input).unwrap_or(command.actuator_n)
+    } else if let Some(moment_nm) = command.yaw_moment_nm {
+        let input = control_input(car, vel, forward_speed, command.steer_deg, dt);
+        car.yaw_control
+            .allocate_request(&input, moment_nm)
+            .unwrap_or(command.actuator_n)
     } else {
         car.yaw_control.idle();
         command.actuator_n

@@ -18,3 +18,13 @@ pub const MAX_STEP_S: f64 = 0.01;
 /// imply it; it is checked on its own so that widening one of them cannot make a billion-tick
 /// run pass unnoticed.
 pub const MAX_TICKS: u64 = 42_000_000;
+/// The largest road-wheel steer angle either way (degrees): the steer schedules' range, the
+/// maneuver kinds' largest angle and an outside driver's (`sim::Stepper`) limit. A passenger car's
+/// inner wheel locks at about 35-45 degrees; the mean angle stays below.
+pub const MAX_STEER_DEG: f64 = 45.0;
+/// The highest target speed the speed controller may be asked to hold (km/h): the
+/// `target_speed_kmh` schedule's range and an outside driver's limit.
+pub const MAX_TARGET_SPEED_KMH: f64 = 250.0;
+/// The largest press-on force of one actuator (N): the actuator schedules' range and an outside
+/// driver's limit (the paper's Table A1 maximum is 7200 N).
+pub const MAX_ACTUATOR_FORCE_N: f64 = 50_000.0;

@@ -9,7 +9,7 @@ use super::FieldError;
 use super::checks::range;
 
 /// The largest road-wheel angle a kind may ask for (degrees), as for the steer schedules.
-const MAX_ROAD_WHEEL_DEG: f64 = 45.0;
+const MAX_ROAD_WHEEL_DEG: f64 = super::limits::MAX_STEER_DEG;
 
 /// The maneuver kind's fields: each within the range its doc gives, and what the kind needs of
 /// the scene (a sine with dwell must run 1.75 s past its completion of steer).

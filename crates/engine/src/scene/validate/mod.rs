@@ -14,7 +14,10 @@ mod checks;
 mod limits;
 mod maneuver;
 
-pub use limits::{MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEP_S, MAX_TICKS, MIN_STEP_S};
+pub use limits::{
+    MAX_ACTUATOR_FORCE_N, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEER_DEG, MAX_STEP_S,
+    MAX_TARGET_SPEED_KMH, MAX_TICKS, MIN_STEP_S,
+};
 
 use std::fmt;
 
@@ -146,10 +149,30 @@ pub fn validate_scene(s: &Scene) -> Result<(), FieldError> {
         )?;
     }
 
-    schedule(field!(s.maneuver.target_speed_kmh), 0.0, 250.0, "km/h")?;
-    schedule(field!(s.maneuver.steer_deg), -45.0, 45.0, "degrees")?;
-    schedule(field!(s.maneuver.actuator1_n), 0.0, 50_000.0, "N")?;
-    schedule(field!(s.maneuver.actuator2_n), 0.0, 50_000.0, "N")?;
+    schedule(
+        field!(s.maneuver.target_speed_kmh),
+        0.0,
+        MAX_TARGET_SPEED_KMH,
+        "km/h",
+    )?;
+    schedule(
+        field!(s.maneuver.steer_deg),
+        -MAX_STEER_DEG,
+        MAX_STEER_DEG,
+        "degrees",
+    )?;
+    schedule(
+        field!(s.maneuver.actuator1_n),
+        0.0,
+        MAX_ACTUATOR_FORCE_N,
+        "N",
+    )?;
+    schedule(
+        field!(s.maneuver.actuator2_n),
+        0.0,
+        MAX_ACTUATOR_FORCE_N,
+        "N",
+    )?;
     maneuver_kind(s)?;
 
     let (name, &x) = field!(s.output.sample_every_s);

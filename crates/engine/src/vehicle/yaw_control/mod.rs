@@ -15,6 +15,10 @@
 //! 3. Allocation ([`allocator`]): the moment to the one actuator whose torque transfer gives it,
 //!    clipped at `max_actuator_force_n`. SA and OD have no actuator: [`ControlStatus::NoActuator`]
 //!    and nothing is commanded.
+//!
+//! An outside controller's yaw-moment request (the command's `yaw_moment_nm`, while the flag is
+//! off) skips steps 1 and 2: [`YawController::allocate_request`] allocates it as step 3 does the
+//! demand.
 
 mod allocator;
 mod feedback;
@@ -227,17 +231,7 @@ impl YawController {
         let error = r_ref - input.yaw_rate_radps;
         let mut pi = self.state.pi;
         let demand = feedforward + pi.output_nm(spec.kp, gain, error);
-        let a = allocate(
-            &authority.in_state(
-                input.actuator_slip_sign,
-                input.rear_slip_ratio,
-                input.rear_mu_scale,
-            ),
-            demand,
-            spec.max_actuator_force_n,
-            self.track_m,
-            input.rear_radius_m,
-        );
+        let a = self.allocation(&authority, input, demand);
         pi.integrate(spec.ki_per_s, gain, error, input.dt_s, a.saturated, demand);
         self.state = ControlState {
             was_on: true,
@@ -254,5 +248,56 @@ impl YawController {
             },
         };
         Some(a.forces_n)
+    }
+
+    /// One tick of an outside controller's yaw-moment request (N m, positive turning left; a
+    /// command's `yaw_moment_nm`): the allocator turns `demand_nm` into the actuators' forces
+    /// exactly as it does the controller's own demand (the driveline's authority in its present
+    /// state, each force at most the spec's `max_actuator_force_n`), at any speed. The reference
+    /// and the PI do not run: their state resets, as with the controller off, so switching to the
+    /// controller later starts it afresh. The state reports the request as the demand and
+    /// [`ControlStatus::Tracking`] or [`ControlStatus::Saturated`]; `None` (and
+    /// [`ControlStatus::NoActuator`]) when the driveline has no actuator.
+    pub fn allocate_request(&mut self, input: &ControlInput, demand_nm: f64) -> Option<[f64; 2]> {
+        let Some(authority) = self.authority else {
+            self.state = ControlState {
+                status: ControlStatus::NoActuator,
+                ..ControlState::default()
+            };
+            return None;
+        };
+        let a = self.allocation(&authority, input, demand_nm);
+        self.state = ControlState {
+            moment_demand_nm: demand_nm,
+            forces_n: a.forces_n,
+            status: if a.saturated {
+                ControlStatus::Saturated
+            } else {
+                ControlStatus::Tracking
+            },
+            ..ControlState::default()
+        };
+        Some(a.forces_n)
+    }
+
+    /// The allocator's forces for `demand_nm` with the driveline's authority in the state the
+    /// tick's measurements give.
+    fn allocation(
+        &self,
+        authority: &Authority,
+        input: &ControlInput,
+        demand_nm: f64,
+    ) -> Allocation {
+        allocate(
+            &authority.in_state(
+                input.actuator_slip_sign,
+                input.rear_slip_ratio,
+                input.rear_mu_scale,
+            ),
+            demand_nm,
+            self.spec.max_actuator_force_n,
+            self.track_m,
+            input.rear_radius_m,
+        )
     }
 }
