@@ -27,7 +27,11 @@ fn scene(step_s: f64, i: usize) -> Scene {
 
 /// Step `k`'s command of car `i`: 60 km/h, 3 degrees, a yaw moment that alternates its sign.
 fn command(i: usize, k: u64) -> StepCommand {
-    let sign = if (k + i as u64).is_multiple_of(2) { 1.0 } else { -1.0 };
+    let sign = if (k + i as u64).is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    };
     StepCommand {
         steer_deg: 3.0,
         drive: Drive::TargetSpeedKmh(60.0),

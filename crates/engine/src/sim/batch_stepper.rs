@@ -22,7 +22,7 @@ use bevy_rapier3d::prelude::Velocity;
 use super::plugin::{SimSystems, physics_tick};
 use super::runner::{build_car, finish_headless, headless_base};
 use super::settings::{SimClock, SimSettings, StopAtTick};
-use super::stepper::{StepCommand, StepError, StepOutcome, run_ticks, start_with_the_pad};
+use super::stepper::{StepCommand, StepError, StepOutcome, run_ticks, start_with_the_pad, update};
 use super::stop::SimStatus;
 use super::telemetry::{RunState, Sample, Telemetry, sample_tick};
 use crate::scene::{Scene, validate_scene};
@@ -85,9 +85,10 @@ struct Slots(Vec<BatchCar>);
 #[derive(Component, Clone, Copy)]
 struct Slot(usize);
 
-/// Many cars stepped from outside in one app; see the module docs.
+/// Many cars stepped from outside in one app; see the module docs. It is `Send`, as
+/// [`super::Stepper`] is.
 pub struct BatchStepper {
-    app: App,
+    world: World,
     step: Duration,
 }
 
@@ -110,27 +111,22 @@ impl BatchStepper {
         app.init_resource::<Slots>()
             .add_systems(FixedUpdate, sample_cars.in_set(SimSystems::Sample));
         finish_headless(&mut app);
-        start_with_the_pad(&mut app);
-        let mut batch = Self { app, step };
+        let world = start_with_the_pad(app);
+        let mut batch = Self { world, step };
         for (scene, car) in scenes.iter().zip(cars) {
-            batch
-                .app
-                .world_mut()
-                .resource_mut::<Slots>()
-                .0
-                .push(BatchCar {
-                    settings: SimSettings::new(scene.clone()),
-                    clock: SimClock::default(),
-                    status: SimStatus::default(),
-                    telemetry: Telemetry::default(),
-                    car,
-                    entity: None,
-                });
+            batch.world.resource_mut::<Slots>().0.push(BatchCar {
+                settings: SimSettings::new(scene.clone()),
+                clock: SimClock::default(),
+                status: SimStatus::default(),
+                telemetry: Telemetry::default(),
+                car,
+                entity: None,
+            });
         }
         for i in 0..scenes.len() {
             batch.spawn(i);
         }
-        batch.app.update();
+        update(&mut batch.world);
         Ok(batch)
     }
 
@@ -185,7 +181,7 @@ impl BatchStepper {
         if ticks == 0 {
             return Err(StepError::ZeroTicks);
         }
-        let world = self.app.world_mut();
+        let world = &mut self.world;
         let entities: Vec<Option<Entity>> = world
             .resource::<Slots>()
             .0
@@ -219,7 +215,7 @@ impl BatchStepper {
             cars - 1
         );
         let car = car_of(i, scene, self.step)?;
-        let world = self.app.world_mut();
+        let world = &mut self.world;
         let old = std::mem::replace(
             &mut world.resource_mut::<Slots>().0[i],
             BatchCar {
@@ -236,22 +232,22 @@ impl BatchStepper {
         }
         self.spawn(i);
         // As the single-car app starts a run: the car spawned in one update, its first tick later.
-        self.app.update();
+        update(&mut self.world);
         Ok(())
     }
 
     /// The app's world.
     pub fn world(&self) -> &World {
-        self.app.world()
+        &self.world
     }
 
     fn slots(&self) -> &[BatchCar] {
-        &self.app.world().resource::<Slots>().0
+        &self.world.resource::<Slots>().0
     }
 
     /// Spawns slot `i`'s car with a fresh run (its telemetry made for its scene and car).
     fn spawn(&mut self, i: usize) {
-        let world = self.app.world_mut();
+        let world = &mut self.world;
         let (car, surface) = {
             let mut slots = world.resource_mut::<Slots>();
             let run = &mut slots.0[i];

@@ -21,14 +21,18 @@
 //!
 //! Determinism: a stepper runs the headless app [`super::headless_app`] builds, started as
 //! [`super::run_to_end`] starts it (the pad stepped, then the car), and each tick is one run of
-//! the fixed-step schedule `FixedMain` with [`Time<Fixed>`] advanced by the scene's step, as
-//! Bevy's fixed loop does inside `app.update()`; what an update does besides (the frame's time,
-//! transform propagation, which the headless rapier does inside the tick again) changes no bit.
-//! So the same scene with the same commands gives, bit for bit, the telemetry a headless run
-//! gives (the timeline's own commands fed tick by tick: `run_to_end`'s telemetry; any commands,
-//! recorded by the replay recorder: what `replay::resimulate` gives), and [`Stepper::reset`]
-//! gives what a new stepper gives. The per-step cost is the ticks' own: no frame is run per
-//! step.
+//! `FixedMain`'s schedules (`FixedFirst` to `FixedLast`) with [`Time<Fixed>`] advanced by the
+//! scene's step, as Bevy's fixed loop runs them inside `app.update()`; what an update does
+//! besides (the frame's time, transform propagation, which the headless rapier does inside the
+//! tick again) changes no bit. So the same scene with the same commands gives, bit for bit, the
+//! telemetry a headless run gives (the timeline's own commands fed tick by tick: `run_to_end`'s
+//! telemetry; any commands, recorded by the replay recorder: what `replay::resimulate` gives),
+//! however the ticks are grouped into steps, and [`Stepper::reset`] gives what a new stepper
+//! gives. A step costs its ticks and nothing else: no frame is run per step.
+//!
+//! A step of 0 ticks is refused ([`StepError::ZeroTicks`]): a control period that rounds to no
+//! tick is a caller's mistake better seen at once. A stepper is `Send` (it keeps the app's world,
+//! not the `App`), so a binding may step it with its interpreter's lock released.
 //!
 //! A run ends as a headless run does ([`SimStatus`]: diverged, rolled over, spun, the scene's
 //! `stop_after_turn_deg`, its `duration_s` reached); a step stops at the tick that ends it, and
@@ -36,7 +40,7 @@
 
 use std::time::Duration;
 
-use bevy::app::FixedMain;
+use bevy::app::FixedMainScheduleOrder;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
@@ -159,17 +163,24 @@ impl StepCommand {
 /// [`StepCommand::from_drive_command`]; the others are not read): each finite and in its range,
 /// a drive torque within +/- `max_drive_torque_nm`.
 pub fn check_drive_command(c: &DriveCommand, max_drive_torque_nm: f64) -> Result<(), CommandError> {
-    let check = |field: &'static str, value: f64, lo: f64, hi: f64, allowed: String| {
+    // `allowed` is only written out for an error: a command is checked every step, and the
+    // text of every bound each time was a few thousand instructions a step.
+    fn check(
+        field: &'static str,
+        value: f64,
+        (lo, hi): (f64, f64),
+        allowed: impl FnOnce() -> String,
+    ) -> Result<(), CommandError> {
         if (lo..=hi).contains(&value) {
             Ok(())
         } else {
             Err(CommandError {
                 field,
                 value,
-                allowed,
+                allowed: allowed(),
             })
         }
-    };
+    }
     let StepCommand {
         steer_deg,
         drive,
@@ -178,54 +189,41 @@ pub fn check_drive_command(c: &DriveCommand, max_drive_torque_nm: f64) -> Result
     check(
         "steer_deg",
         steer_deg,
-        -MAX_STEER_DEG,
-        MAX_STEER_DEG,
-        format!(
-            "-{MAX_STEER_DEG} <= steer_deg <= {MAX_STEER_DEG} degrees at the road wheels, the \
+        (-MAX_STEER_DEG, MAX_STEER_DEG),
+        || {
+            format!(
+                "-{MAX_STEER_DEG} <= steer_deg <= {MAX_STEER_DEG} degrees at the road wheels, the \
              steer lock"
-        ),
+            )
+        },
     )?;
     match drive {
-        Drive::TargetSpeedKmh(v) => check(
-            "target_speed_kmh",
-            v,
-            0.0,
-            MAX_TARGET_SPEED_KMH,
-            format!("0 <= target_speed_kmh <= {MAX_TARGET_SPEED_KMH} km/h"),
-        )?,
-        Drive::Throttle(f) => check(
-            "throttle",
-            f,
-            -1.0,
-            1.0,
-            "-1 <= throttle <= 1 (a fraction of the drive-torque limit)".into(),
-        )?,
+        Drive::TargetSpeedKmh(v) => {
+            check("target_speed_kmh", v, (0.0, MAX_TARGET_SPEED_KMH), || {
+                format!("0 <= target_speed_kmh <= {MAX_TARGET_SPEED_KMH} km/h")
+            })?;
+        }
+        Drive::Throttle(f) => check("throttle", f, (-1.0, 1.0), || {
+            "-1 <= throttle <= 1 (a fraction of the drive-torque limit)".into()
+        })?,
         Drive::TorqueNm(t) => {
             let max = max_drive_torque_nm;
-            check(
-                "drive_torque_nm",
-                t,
-                -max,
-                max,
-                format!("-{max} <= drive_torque_nm <= {max} N m, the car's drive-torque limit"),
-            )?;
+            check("drive_torque_nm", t, (-max, max), || {
+                format!("-{max} <= drive_torque_nm <= {max} N m, the car's drive-torque limit")
+            })?;
         }
     }
     match actuators {
         Actuators::ForcesN(f) => {
-            let allowed = |i: usize| {
-                format!("0 <= actuator_n[{i}] <= {MAX_ACTUATOR_FORCE_N} N (a press-on force)")
-            };
-            check("actuator_n[0]", f[0], 0.0, MAX_ACTUATOR_FORCE_N, allowed(0))?;
-            check("actuator_n[1]", f[1], 0.0, MAX_ACTUATOR_FORCE_N, allowed(1))?;
+            for (i, field) in ["actuator_n[0]", "actuator_n[1]"].into_iter().enumerate() {
+                check(field, f[i], (0.0, MAX_ACTUATOR_FORCE_N), || {
+                    format!("0 <= {field} <= {MAX_ACTUATOR_FORCE_N} N (a press-on force)")
+                })?;
+            }
         }
-        Actuators::YawMomentNm(m) => check(
-            "yaw_moment_nm",
-            m,
-            f64::MIN,
-            f64::MAX,
-            "a finite yaw moment in N m (the allocator limits the forces)".into(),
-        )?,
+        Actuators::YawMomentNm(m) => check("yaw_moment_nm", m, (f64::MIN, f64::MAX), || {
+            "a finite yaw moment in N m (the allocator limits the forces)".into()
+        })?,
         Actuators::YawControl => {}
     }
     Ok(())
@@ -276,9 +274,10 @@ pub struct StepOutcome {
     pub finished: bool,
 }
 
-/// One car stepped from outside; see the module docs.
+/// One car stepped from outside; see the module docs. It is `Send` (its app's world, without
+/// the `App` around it, whose runner is not), so a caller may step it on another thread.
 pub struct Stepper {
-    app: App,
+    world: World,
     scene: Scene,
     car: Car,
 }
@@ -297,20 +296,20 @@ impl Stepper {
     pub fn with_setup(scene: &Scene, setup: impl FnOnce(&mut App)) -> anyhow::Result<Self> {
         validate_scene(scene).map_err(|e| anyhow::anyhow!("scene {}: {e}", scene.name))?;
         let car = build_car(scene)?;
-        let mut app = headless_app(scene, car.clone(), |app| {
+        let app = headless_app(scene, car.clone(), |app| {
             app.insert_resource(CommandSource::Driver);
             setup(app);
         });
-        start_with_the_pad(&mut app);
+        let mut world = start_with_the_pad(app);
         // The car comes on the pad in the next update's restart, with no tick run.
-        app.update();
+        update(&mut world);
         anyhow::ensure!(
-            app.world().resource::<RunGeneration>().0 == 1,
+            world.resource::<RunGeneration>().0 == 1,
             "scene {}: the car did not start",
             scene.name
         );
         Ok(Self {
-            app,
+            world,
             scene: scene.clone(),
             car,
         })
@@ -336,7 +335,7 @@ impl Stepper {
         if ticks == 0 {
             return Err(StepError::ZeroTicks);
         }
-        let world = self.app.world_mut();
+        let world = &mut self.world;
         let status = world.resource::<SimStatus>();
         if status.finished {
             return Err(StepError::RunOver {
@@ -359,27 +358,24 @@ impl Stepper {
 
     /// Ticks run since the run started.
     pub fn tick(&self) -> u64 {
-        self.app.world().resource::<SimClock>().tick
+        self.world.resource::<SimClock>().tick
     }
 
     /// Scene time after the last tick (s; 0 = the start of the measured part, `-launch_s` before
     /// the first tick): the time the next tick starts at.
     pub fn time_s(&self) -> f64 {
-        self.app
-            .world()
-            .resource::<SimSettings>()
-            .time_at(self.tick())
+        self.world.resource::<SimSettings>().time_at(self.tick())
     }
 
     /// What the run has seen (diverged, rolled over, spun) and whether it is over, and why.
     pub fn status(&self) -> &SimStatus {
-        self.app.world().resource::<SimStatus>()
+        self.world.resource::<SimStatus>()
     }
 
     /// The run's telemetry: the history at the scene's `output.sample_every_s`, the latest
     /// sample, the energy tally.
     pub fn telemetry(&self) -> &Telemetry {
-        self.app.world().resource::<Telemetry>()
+        self.world.resource::<Telemetry>()
     }
 
     /// The scene.
@@ -398,23 +394,23 @@ impl Stepper {
     pub fn reset(&mut self) {
         let restart = Restart::new(self.scene.clone(), self.car.clone(), RunCause::Reset)
             .with_source(CommandSource::Driver);
-        self.app.world_mut().write_message(restart);
+        self.world.write_message(restart);
         // The old car is despawned and the physics held; one tick lets rapier drop its body;
         // then the new car starts on a world with only the pad in it.
-        self.app.update();
-        run_ticks(self.app.world_mut(), 1, |_| false);
-        self.app.update();
+        update(&mut self.world);
+        run_ticks(&mut self.world, 1, |_| false);
+        update(&mut self.world);
     }
 
     /// The app's world: a recorder's resources, the car's entity.
     pub fn world(&self) -> &World {
-        self.app.world()
+        &self.world
     }
 
     /// The app's world, to change (a test's resources); the command source and the schedules
     /// are the stepper's.
     pub fn world_mut(&mut self) -> &mut World {
-        self.app.world_mut()
+        &mut self.world
     }
 }
 
@@ -430,29 +426,53 @@ impl std::fmt::Debug for Stepper {
 
 /// The start every headless app makes ([`super::run_to_end`]'s first two updates): `Startup`
 /// (the pad) at zero virtual time, then one chunk of pad-only ticks, the first of which makes the
-/// pad queryable. Later updates add no virtual time: ticks run only through [`run_ticks`].
-pub(super) fn start_with_the_pad(app: &mut App) {
+/// pad queryable. Later updates add no virtual time: ticks run only through [`run_ticks`]. The
+/// app's world comes out of it, to be updated by [`update`].
+pub(super) fn start_with_the_pad(mut app: App) -> World {
     app.update();
     app.update();
     app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::ZERO));
+    std::mem::take(app.world_mut())
+}
+
+/// One frame of a headless app's world, as `App::update` runs it (a headless app has no sub-app):
+/// `Main`, then the change trackers cleared.
+pub(super) fn update(world: &mut World) {
+    world.run_schedule(Main);
+    world.clear_trackers();
 }
 
 /// Runs up to `ticks` fixed-step ticks, as Bevy's fixed loop runs them (`Time<Fixed>` advanced by
-/// its step, the generic `Time` set to it, `FixedMain` run), stopping before a tick when `done`
-/// says so; returns the ticks run.
+/// its step, the generic `Time` set to it, then `FixedMain`'s schedules in their order,
+/// `FixedMainScheduleOrder`), stopping before a tick when `done` says so; returns the ticks run.
+/// The schedules are taken out of `Schedules` once for the call, not once a tick each as
+/// `FixedMain`'s own runner does (its map look-ups and moves of the schedules were 6 % of a
+/// single car's tick); `FixedMain` itself holds nothing but that runner.
 pub(super) fn run_ticks(world: &mut World, ticks: u32, done: impl Fn(&World) -> bool) -> u32 {
     let step = world.resource::<Time<Fixed>>().timestep();
+    let labels = world.resource::<FixedMainScheduleOrder>().labels.clone();
+    let mut schedules: Vec<Schedule> = {
+        let mut all = world.resource_mut::<Schedules>();
+        labels
+            .iter()
+            .filter_map(|&label| all.remove(label))
+            .collect()
+    };
     let mut ran = 0;
-    let _ = world.try_schedule_scope(FixedMain, |world, schedule| {
-        while ran < ticks && !done(world) {
-            let mut fixed = world.resource_mut::<Time<Fixed>>();
-            fixed.advance_by(step);
-            let generic = fixed.as_generic();
-            *world.resource_mut::<Time>() = generic;
+    while ran < ticks && !done(world) {
+        let mut fixed = world.resource_mut::<Time<Fixed>>();
+        fixed.advance_by(step);
+        let generic = fixed.as_generic();
+        *world.resource_mut::<Time>() = generic;
+        for schedule in &mut schedules {
             schedule.run(world);
-            ran += 1;
         }
-    });
+        ran += 1;
+    }
+    let mut all = world.resource_mut::<Schedules>();
+    for schedule in schedules {
+        all.insert(schedule);
+    }
     *world.resource_mut::<Time>() = world.resource::<Time<Virtual>>().as_generic();
     ran
 }

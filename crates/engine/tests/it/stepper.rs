@@ -233,7 +233,10 @@ fn a_reset_gives_a_new_steppers_run_bit_for_bit() {
     assert!(second == first, "the second episode differs from the first");
     let fresh = episode(&mut Stepper::new(&s).unwrap());
     assert!(fresh == first, "a new stepper's episode differs");
-    // a reset in the middle of a run, too
+    // a reset before the first tick, and in the middle of a run, too
+    let mut stepper = Stepper::new(&s).unwrap();
+    stepper.reset();
+    assert!(episode(&mut stepper) == first);
     let mut stepper = Stepper::new(&s).unwrap();
     stepper
         .step(&at_speed(80.0, 5.0, Actuators::ForcesN([0.0, 4000.0])), 300)
@@ -673,4 +676,47 @@ fn version_3_replays_read_as_before_and_version_4_refuses_unknown_command_flags(
     v4[flag_at] |= 0x04;
     with_valid_crc(&mut v4);
     assert!(Replay::from_bytes(&v4, Path::new("v4.tvdr")).is_err());
+}
+
+#[test]
+fn a_stepper_and_a_batch_step_on_another_thread_as_on_this_one() {
+    fn send<T: Send>(t: T) -> T {
+        t
+    }
+    let mut s = scene("scenes/paper/rav_steer_5deg.ron");
+    s.duration_s = 2.0;
+    let drive = |stepper: &mut Stepper| {
+        for k in 0..50 {
+            let m = if k % 2 == 0 { 300.0 } else { -300.0 };
+            stepper
+                .step(&at_speed(50.0, 1.0, Actuators::YawMomentNm(m)), 20)
+                .unwrap();
+        }
+        run_text(stepper)
+    };
+    let mut here = Stepper::new(&s).unwrap();
+    let expected = drive(&mut here);
+    // built here, stepped and reset there, read here
+    let there = send(Stepper::new(&s).unwrap());
+    let (there, first, second) = std::thread::spawn(move || {
+        let mut there = there;
+        let first = drive(&mut there);
+        there.reset();
+        let second = drive(&mut there);
+        (there, first, second)
+    })
+    .join()
+    .unwrap();
+    assert!(first == expected && second == expected);
+    assert_eq!(there.tick(), 1000);
+    let batch = send(BatchStepper::new(&[s.clone(), s]).unwrap());
+    let batch = std::thread::spawn(move || {
+        let mut batch = batch;
+        let c = at_speed(50.0, 1.0, Actuators::ForcesN([0.0; 2]));
+        batch.step(&[c, c], 20).unwrap();
+        batch
+    })
+    .join()
+    .unwrap();
+    assert_eq!(batch.car(1).unwrap().tick(), 20);
 }
