@@ -5,7 +5,8 @@
 //! It builds on Bevy without a renderer (`std`, `multi_threaded`, `bevy_log`: ECS, app, time,
 //! transforms) and `bevy_rapier3d` with `dim3` only; its normal dependency tree holds no wgpu,
 //! naga, winit, egui or bevy_render. The window (`tvdsim`'s `window` feature), the Python package
-//! and the FMUs sit on top of it and add the same [`sim::SimPlugin`].
+//! and the FMUs sit on top of it and add the same [`sim::SimPlugin`] (the last two through
+//! [`sim::Stepper`] and [`sim::BatchStepper`]).
 //!
 //! # The layer rule
 //!
@@ -19,7 +20,7 @@
 //! | 0 | [`files`], [`driveline`], [`tire`] | the model crates: safe files, the driveline network, the tire |
 //! | 1 | [`vehicle`] | the car: parameters, command, per-car state, the tick's systems |
 //! | 2 | [`scene`] | scene files: the schema a run is made of, loading and validation |
-//! | 3 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner |
+//! | 3 | [`sim`] | the simulation plugin with its hook sets, telemetry, the headless runner, the external stepping of one car or many ([`sim::Stepper`], [`sim::BatchStepper`]) |
 //! | 4 | [`analysis`], [`export`] | what a run means: circle fit, metrics, outcome, summary; the writers: telemetry CSV, MCAP, PNG plots |
 //! | 5 | [`replay`] | recording, the replay file, re-simulation |
 //! | 6 | [`check`], [`study`], [`sweep`], [`maneuvers`] | scene expectations and JUnit; the paper's studies; design sweeps; the standard maneuvers' comparison |
