@@ -186,16 +186,17 @@ pub fn check_drive_command(c: &DriveCommand, max_drive_torque_nm: f64) -> Result
         drive,
         actuators,
     } = StepCommand::from_drive_command(c);
+    let steer_lock = || {
+        format!(
+            "-{MAX_STEER_DEG} <= steer_deg <= {MAX_STEER_DEG} degrees at the road wheels, \
+             the steer lock"
+        )
+    };
     check(
         "steer_deg",
         steer_deg,
         (-MAX_STEER_DEG, MAX_STEER_DEG),
-        || {
-            format!(
-                "-{MAX_STEER_DEG} <= steer_deg <= {MAX_STEER_DEG} degrees at the road wheels, the \
-             steer lock"
-            )
-        },
+        steer_lock,
     )?;
     match drive {
         Drive::TargetSpeedKmh(v) => {
