@@ -22,6 +22,7 @@ use bevy_rapier3d::prelude::Velocity;
 use super::plugin::{SimSystems, physics_tick};
 use super::runner::{build_car, finish_headless, headless_base};
 use super::settings::{SimClock, SimSettings, StopAtTick};
+use super::snapshot::CarSnapshot;
 use super::stepper::{StepCommand, StepError, StepOutcome, run_ticks, start_with_the_pad};
 use super::stop::SimStatus;
 use super::telemetry::{RunState, Sample, Telemetry, sample_tick};
@@ -237,6 +238,74 @@ impl BatchStepper {
         self.spawn(i);
         // As the single-car app starts a run: the car spawned in one update, its first tick later.
         self.app.update();
+        Ok(())
+    }
+
+    /// Car `i`'s whole state now ([`CarSnapshot`]), to go on from later in any slot of a batch
+    /// or in a stepper. Fails when there is no car `i` or its run is over (its car is off the
+    /// pad).
+    pub fn snapshot_car(&self, i: usize) -> anyhow::Result<CarSnapshot> {
+        let cars = self.len();
+        let run = self
+            .slots()
+            .get(i)
+            .ok_or_else(|| anyhow::anyhow!("no car {i}: the batch has {cars} cars"))?;
+        let world = self.app.world();
+        let entity = run.entity.ok_or_else(|| {
+            anyhow::anyhow!("car {i}: its run is over, its car is off the pad (nothing to take)")
+        })?;
+        let (car, transform, velocity) = CarSnapshot::car_of(world, entity)
+            .ok_or_else(|| anyhow::anyhow!("car {i}: its entity holds no car"))?;
+        Ok(CarSnapshot {
+            settings: run.settings.clone(),
+            clock: run.clock,
+            status: run.status.clone(),
+            telemetry: run.telemetry.clone(),
+            command: world
+                .get::<CarCommand>(entity)
+                .map_or_else(DriveCommand::default, |c| c.0),
+            car,
+            transform,
+            velocity,
+        })
+    }
+
+    /// Puts car `i` in the state of `snapshot` (taken from a batch car or a stepper; its step
+    /// must be the batch's): its run goes on from there, the other cars undisturbed. Fails,
+    /// changing nothing, when there is no car `i` or the steps differ.
+    pub fn restore_car(&mut self, i: usize, snapshot: &CarSnapshot) -> anyhow::Result<()> {
+        let cars = self.len();
+        anyhow::ensure!(i < cars, "no car {i}: the batch has {cars} cars");
+        anyhow::ensure!(
+            snapshot.settings.step == self.step,
+            "the snapshot's step_s is {} s, the batch's {} s",
+            snapshot.settings.dt_s(),
+            self.step.as_secs_f64()
+        );
+        // The car as it starts: kept for the same scene, built for another.
+        let same_scene = self.slots()[i].settings.scene == snapshot.settings.scene;
+        let template = if same_scene {
+            self.slots()[i].car.clone()
+        } else {
+            car_of(i, &snapshot.settings.scene, self.step)?
+        };
+        let world = self.app.world_mut();
+        if let Some(e) = world.resource::<Slots>().0[i].entity {
+            world.despawn(e);
+        }
+        world.resource_mut::<Slots>().0[i] = BatchCar {
+            settings: snapshot.settings.clone(),
+            clock: snapshot.clock,
+            status: snapshot.status.clone(),
+            telemetry: snapshot.telemetry.clone(),
+            car: template,
+            entity: None,
+        };
+        if !snapshot.status.finished {
+            let surface = CarSurface(snapshot.settings.scene.surface.clone());
+            let entity = snapshot.spawn(world, (Slot(i), CarCommand(snapshot.command), surface));
+            world.resource_mut::<Slots>().0[i].entity = Some(entity);
+        }
         Ok(())
     }
 

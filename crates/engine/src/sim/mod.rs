@@ -31,6 +31,7 @@ mod plugin;
 mod restart;
 mod runner;
 mod settings;
+mod snapshot;
 mod source;
 mod stepper;
 mod stop;
@@ -43,6 +44,7 @@ pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
 pub use runner::{FinishedRun, build_car, headless_app, run_to_end};
 pub use settings::{SimClock, SimSettings, StopAtTick};
+pub use snapshot::CarSnapshot;
 pub use source::{CommandSource, maneuver_command};
 pub use stepper::{
     Actuators, CommandError, Drive, StepCommand, StepError, StepOutcome, Stepper,

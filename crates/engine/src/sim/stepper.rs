@@ -40,16 +40,19 @@ use bevy::app::FixedMain;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
+use bevy_rapier3d::prelude::RapierConfiguration;
+
 use super::restart::{Restart, RunCause, RunGeneration};
 use super::runner::{build_car, headless_app};
 use super::settings::{SimClock, SimSettings};
+use super::snapshot::CarSnapshot;
 use super::source::CommandSource;
 use super::stop::SimStatus;
 use super::telemetry::{Sample, Telemetry};
 use crate::scene::{
     MAX_ACTUATOR_FORCE_N, MAX_STEER_DEG, MAX_TARGET_SPEED_KMH, Scene, validate_scene,
 };
-use crate::vehicle::{Car, DriveCommand};
+use crate::vehicle::{Car, DriveCommand, PadSurface};
 
 /// What drives the car forward.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -404,6 +407,64 @@ impl Stepper {
         self.app.update();
         run_ticks(self.app.world_mut(), 1, |_| false);
         self.app.update();
+    }
+
+    /// The car's whole state now ([`CarSnapshot`]), to go on from later with [`Self::restore`]
+    /// (here or in a batch). Fails while no car is on the pad (between the two frames of a
+    /// reset).
+    pub fn snapshot(&self) -> anyhow::Result<CarSnapshot> {
+        let world = self.app.world();
+        let (car, transform, velocity) = self
+            .car_entity()
+            .and_then(|e| CarSnapshot::car_of(world, e))
+            .ok_or_else(|| anyhow::anyhow!("no car on the pad to take a snapshot of"))?;
+        Ok(CarSnapshot {
+            settings: world.resource::<SimSettings>().clone(),
+            clock: *world.resource::<SimClock>(),
+            status: world.resource::<SimStatus>().clone(),
+            telemetry: world.resource::<Telemetry>().clone(),
+            command: *world.resource::<DriveCommand>(),
+            car,
+            transform,
+            velocity,
+        })
+    }
+
+    /// Puts the car in the state of `snapshot` (of this stepper's scene, taken here or from a
+    /// batch car): its run goes on from there as it went on from the snapshot, to the rounding
+    /// the snapshot module describes. Fails, changing nothing, for another scene's snapshot.
+    pub fn restore(&mut self, snapshot: &CarSnapshot) -> anyhow::Result<()> {
+        anyhow::ensure!(
+            snapshot.settings.scene == self.scene,
+            "the snapshot is of scene {}, the stepper's is {} (a stepper restores its own \
+             scene's snapshots)",
+            snapshot.settings.scene.name,
+            self.scene.name
+        );
+        if let Some(e) = self.car_entity() {
+            self.app.world_mut().despawn(e);
+        }
+        let world = self.app.world_mut();
+        world.insert_resource(snapshot.settings.clone());
+        world.insert_resource(snapshot.clock);
+        world.insert_resource(snapshot.status.clone());
+        world.insert_resource(snapshot.telemetry.clone());
+        world.insert_resource(snapshot.command);
+        world.insert_resource(PadSurface(snapshot.settings.scene.surface.clone()));
+        // A run that had ended stopped the physics; the snapshot's runs on unless it had too.
+        let mut configs = world.query::<&mut RapierConfiguration>();
+        for mut c in configs.iter_mut(world) {
+            c.physics_pipeline_active = !snapshot.status.finished;
+        }
+        snapshot.spawn(world, ());
+        Ok(())
+    }
+
+    fn car_entity(&self) -> Option<Entity> {
+        let world = self.app.world();
+        world
+            .try_query_filtered::<Entity, With<Car>>()
+            .and_then(|mut q| q.iter(world).next())
     }
 
     /// The app's world: a recorder's resources, the car's entity.

@@ -12,6 +12,7 @@ mod fuzz_regressions;
 mod layers;
 mod maneuver_kinds;
 mod scene_docs;
+mod snapshot;
 mod stepper;
 mod surface;
 mod sweep_plan;
