@@ -1,0 +1,696 @@
+//! The Gymnasium environments' fast path: one call a control step for every car of a simulator
+//! (one [`Stepper`] or a [`BatchStepper`]), numbers in and numbers out, no dict.
+//!
+//! Per car and tick it writes the command the environment's driver and the agent's action make,
+//! and after each tick it updates the reference yaw rate the agent is asked to track. What the
+//! environment reads back is a row of [`FIELDS`] per car.
+//!
+//! - Drivers: `external` (the environment's steer, given each step, with the speed controller
+//!   holding the environment's speed), `sine_with_dwell` (the scene's FMVSS 126 pattern at the
+//!   amplitude the environment gives, the throttle released at its beginning of steer) and
+//!   `path_follower` (the scene's ISO 3888-2 course followed by the engine's pure-pursuit driver,
+//!   the throttle released at the entry gate). The last two are the engine's maneuver kinds'
+//!   commands as `sim`'s timeline writes them (same functions, same inputs: the previous tick's
+//!   sample and the run's maneuver trace), with the environment's actuators in place of the
+//!   scene's schedules.
+//! - Actions, each in -1..1: `yaw_moment` (one number: the fraction of the driveline's yaw-moment
+//!   envelope in that direction, through the engine's allocator) or `actuators` (one number per
+//!   actuator: `max(a, 0)` times the scene's `control.max_actuator_force_n`). SA and OD have no
+//!   actuator: the action changes nothing.
+//! - The reference: the engine's yaw controller's ([`reference_yaw_rate_radps`] of the shaped
+//!   steer, [`first_order_step`] with the scene's `control.reference_time_constant_s`, the target
+//!   understeer gradient of [`YawController::target_gradient_rad_per_mps2`], the grip bound
+//!   [`grip_bound_radps`] with the tire's nominal friction times the mean friction scale under the
+//!   wheels in contact), updated after every tick from its sample.
+//! - Episodes: the first episode runs the scene's launch (from rest to the entry speed, the
+//!   maneuver kinds' ramp and settling, steered by the driver) and keeps the car's state at t = 0
+//!   ([`CarSnapshot`]); every episode starts from that state.
+
+use tvdsim_engine::scene::{ManeuverKind, Scene, SineWithDwell, SteerDirection, launch_speed_kmh};
+use tvdsim_engine::sim::{
+    Actuators, BatchStepper, CarSnapshot, Drive, Sample, SimStatus, StepCommand, Stepper, Telemetry,
+};
+use tvdsim_engine::vehicle::{
+    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, PurePursuit, YawController, first_order_step,
+    grip_bound_radps, reference_yaw_rate_radps,
+};
+
+/// The numbers of each car's row, in order; the first seven are the environments'
+/// observation's first entries, so that they are one slice of the row.
+pub const FIELDS: [&str; 19] = [
+    "yaw_rate_error_radps",
+    "sideslip_rad",
+    "yaw_rate_radps",
+    "yaw_rate_ref_radps",
+    "steer_rad",
+    "speed_mps",
+    "lateral_accel_mps2",
+    "t_s",
+    "x_m",
+    "y_m",
+    "heading_rad",
+    "actuator1_force_n",
+    "actuator2_force_n",
+    "yaw_moment_request_nm",
+    "drive_torque_nm",
+    "path_error_m",
+    "cones_down",
+    "stop_code",
+    "roll_rad",
+];
+
+/// `stop_code`: the run goes on.
+const RUNNING: f64 = 0.0;
+/// `stop_code`: the scene's duration was reached.
+const DURATION: f64 = 1.0;
+/// `stop_code`: the maneuver ended it (the lane change's course passed).
+const MANEUVER_END: f64 = 2.0;
+/// `stop_code`: the state went non-finite or the driveline's solve failed.
+const DIVERGED: f64 = 3.0;
+/// `stop_code`: the car rolled over.
+const ROLLED_OVER: f64 = 4.0;
+/// `stop_code`: the engine's own spin (sideslip past 45 degrees at speed, 3 s on).
+const SPUN: f64 = 5.0;
+
+/// Who steers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Driver {
+    /// The environment's steer, the speed controller holding the speed.
+    External,
+    /// The scene's sine with dwell at the environment's amplitude.
+    SineWithDwell,
+    /// The scene's course, followed by the pure-pursuit driver.
+    PathFollower,
+}
+
+impl Driver {
+    /// The driver a name gives.
+    pub fn named(name: &str) -> Option<Self> {
+        Some(match name {
+            "external" => Driver::External,
+            "sine_with_dwell" => Driver::SineWithDwell,
+            "path_follower" => Driver::PathFollower,
+            _ => return None,
+        })
+    }
+}
+
+/// What an action sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// A fraction of the yaw-moment envelope, through the allocator.
+    YawMoment,
+    /// A fraction of the force limit per actuator.
+    Actuators,
+}
+
+impl Action {
+    /// The action a name gives.
+    pub fn named(name: &str) -> Option<Self> {
+        Some(match name {
+            "yaw_moment" => Action::YawMoment,
+            "actuators" => Action::Actuators,
+            _ => return None,
+        })
+    }
+}
+
+/// The cars of a simulator, one or many, as the fast path steps them.
+pub trait Cars {
+    /// How many.
+    fn len(&self) -> usize;
+    /// Car `i`'s latest sample.
+    fn sample(&self, i: usize) -> Option<&Sample>;
+    /// Car `i`'s telemetry.
+    fn telemetry(&self, i: usize) -> &Telemetry;
+    /// Car `i`'s status.
+    fn status(&self, i: usize) -> &SimStatus;
+    /// Car `i`'s scene time (the next tick's start).
+    fn time_s(&self, i: usize) -> f64;
+    /// Car `i`'s scene.
+    fn scene(&self, i: usize) -> &Scene;
+    /// `ticks` ticks of every car whose run is on, car `i` holding `commands[i]`.
+    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()>;
+    /// Car `i`'s whole state.
+    fn snapshot(&self, i: usize) -> anyhow::Result<CarSnapshot>;
+    /// Car `i` put back to a state.
+    fn restore(&mut self, i: usize, snapshot: &CarSnapshot) -> anyhow::Result<()>;
+}
+
+impl Cars for Stepper {
+    fn len(&self) -> usize {
+        1
+    }
+    fn sample(&self, _: usize) -> Option<&Sample> {
+        Stepper::sample(self)
+    }
+    fn telemetry(&self, _: usize) -> &Telemetry {
+        Stepper::telemetry(self)
+    }
+    fn status(&self, _: usize) -> &SimStatus {
+        Stepper::status(self)
+    }
+    fn time_s(&self, _: usize) -> f64 {
+        Stepper::time_s(self)
+    }
+    fn scene(&self, _: usize) -> &Scene {
+        Stepper::scene(self)
+    }
+    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()> {
+        if Stepper::status(self).finished {
+            // The run is over: the car keeps its last state (as a batch's finished car does).
+            return Ok(());
+        }
+        self.step(&commands[0], ticks)?;
+        Ok(())
+    }
+    fn snapshot(&self, _: usize) -> anyhow::Result<CarSnapshot> {
+        Stepper::snapshot(self)
+    }
+    fn restore(&mut self, _: usize, snapshot: &CarSnapshot) -> anyhow::Result<()> {
+        Stepper::restore(self, snapshot)
+    }
+}
+
+impl Cars for BatchStepper {
+    fn len(&self) -> usize {
+        BatchStepper::len(self)
+    }
+    fn sample(&self, i: usize) -> Option<&Sample> {
+        self.car(i).and_then(|c| c.sample())
+    }
+    fn telemetry(&self, i: usize) -> &Telemetry {
+        self.car(i).expect("a car of the batch").telemetry()
+    }
+    fn status(&self, i: usize) -> &SimStatus {
+        self.car(i).expect("a car of the batch").status()
+    }
+    fn time_s(&self, i: usize) -> f64 {
+        self.car(i).expect("a car of the batch").time_s()
+    }
+    fn scene(&self, i: usize) -> &Scene {
+        self.car(i).expect("a car of the batch").scene()
+    }
+    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()> {
+        self.step(commands, ticks)?;
+        Ok(())
+    }
+    fn snapshot(&self, i: usize) -> anyhow::Result<CarSnapshot> {
+        self.snapshot_car(i)
+    }
+    fn restore(&mut self, i: usize, snapshot: &CarSnapshot) -> anyhow::Result<()> {
+        self.restore_car(i, snapshot)
+    }
+}
+
+/// The car's facts the fast path and the environments need, from the scene and the car as built.
+#[derive(Debug, Clone)]
+pub struct Facts {
+    /// Physics step (s).
+    pub dt_s: f64,
+    /// Wheelbase (m).
+    pub wheelbase_m: f64,
+    /// CG to rear axle (m).
+    pub cg_to_rear_m: f64,
+    /// Steering-wheel to road-wheel ratio.
+    pub steering_ratio: f64,
+    /// The single-track model's own understeer gradient (rad/(m/s^2)).
+    pub model_gradient_rad_per_mps2: f64,
+    /// The reference's target gradient (rad/(m/s^2)).
+    pub target_gradient_rad_per_mps2: f64,
+    /// The tire's nominal friction coefficient.
+    pub nominal_mu: f64,
+    /// The reference's share of the grip bound.
+    pub grip_fraction: f64,
+    /// The reference's steer shaping (s).
+    pub reference_time_constant_s: f64,
+    /// Largest press-on force per actuator (N).
+    pub max_actuator_force_n: f64,
+    /// The largest yaw moment the actuators make, turning left and right (N m, both >= 0).
+    pub envelope_nm: [f64; 2],
+    /// Actuators of the driveline (0 or 2).
+    pub actuators: usize,
+    /// Their names.
+    pub actuator_names: Vec<String>,
+    /// The car's outline around the CG: front, rear, half width (m).
+    pub outline_m: [f64; 3],
+}
+
+impl Facts {
+    /// The facts of car `car` of scene `scene`.
+    pub fn of(scene: &Scene, car: &Car) -> Self {
+        let yc: &YawController = &car.yaw_control;
+        let p = &car.params;
+        // The envelope driving straight at the rear wheels' static loaded radius (the allocator
+        // uses the radius of the moment; this is the scale an action of 1 asks for).
+        let rear_radius_m = car.corners[2..]
+            .iter()
+            .map(|c| p.wheel_radius_m - c.static_load_n / p.tire_vertical_stiffness_npm)
+            .sum::<f64>()
+            / 2.0;
+        let max_force = yc.spec.max_actuator_force_n;
+        let envelope_nm = match yc.authority {
+            Some(a) => {
+                let m = [0, 1].map(|i| a.moment_per_n(i, yc.track_m, rear_radius_m));
+                [
+                    m.iter().map(|x| x.max(0.0)).fold(0.0, f64::max) * max_force,
+                    m.iter().map(|x| (-x).max(0.0)).fold(0.0, f64::max) * max_force,
+                ]
+            }
+            None => [0.0, 0.0],
+        };
+        let width = p.track_m + car.tire.coefficients.width_m.unwrap_or(0.21);
+        Self {
+            dt_s: scene.step_s,
+            wheelbase_m: p.wheelbase_m,
+            cg_to_rear_m: p.wheelbase_m - p.cg_to_front_axle_m,
+            steering_ratio: p.steering_ratio,
+            model_gradient_rad_per_mps2: yc.model.understeer_gradient_rad_per_mps2(),
+            target_gradient_rad_per_mps2: yc.target_gradient_rad_per_mps2(),
+            nominal_mu: yc.nominal_mu,
+            grip_fraction: yc.spec.grip_fraction,
+            reference_time_constant_s: yc.spec.reference_time_constant_s,
+            max_actuator_force_n: max_force,
+            envelope_nm,
+            actuators: car.driveline.actuators.len(),
+            actuator_names: car.driveline.actuators.iter().map(|a| a.name.clone()).collect(),
+            // The lane change's outline for the cone test (sim's ManeuverTrace): the body shell
+            // or the wheels, whichever reaches further.
+            outline_m: [
+                f64::from(BODY_HALF_EXTENTS.x + BODY_CENTRE_FROM_CG.x)
+                    .max(p.cg_to_front_axle_m + p.wheel_radius_m),
+                f64::from(BODY_HALF_EXTENTS.x - BODY_CENTRE_FROM_CG.x)
+                    .max(p.wheelbase_m - p.cg_to_front_axle_m + p.wheel_radius_m),
+                f64::from(BODY_HALF_EXTENTS.z).max(0.5 * width),
+            ],
+        }
+    }
+}
+
+/// One car's part of the fast path.
+#[derive(Debug, Clone, Copy, Default)]
+struct EnvCar {
+    /// The steer through the reference's first-order lag (rad).
+    shaped_steer_rad: f64,
+    /// The reference yaw rate after the last tick (rad/s).
+    yaw_rate_ref_radps: f64,
+    /// The yaw moment the last action asked for (N m).
+    moment_request_nm: f64,
+    /// Whether the car has begun an episode.
+    in_episode: bool,
+}
+
+/// The environments' fast path over a simulator's cars; see the module docs.
+pub struct EnvCore {
+    driver: Driver,
+    action: Action,
+    speed_kmh: f64,
+    ticks: u32,
+    /// The facts of the first car (every car of an environment runs the same scene).
+    pub facts: Facts,
+    launch: Option<CarSnapshot>,
+    cars: Vec<EnvCar>,
+    commands: Vec<StepCommand>,
+}
+
+impl EnvCore {
+    /// The fast path for `n` cars of `scene`, built as `car`.
+    pub fn new(
+        driver: Driver,
+        action: Action,
+        speed_kmh: f64,
+        ticks: u32,
+        scene: &Scene,
+        car: &Car,
+        n: usize,
+    ) -> anyhow::Result<Self> {
+        match (driver, &scene.maneuver.kind) {
+            (Driver::External, _)
+            | (Driver::SineWithDwell, ManeuverKind::SineWithDwell(_))
+            | (Driver::PathFollower, ManeuverKind::DoubleLaneChange(_)) => {}
+            (Driver::SineWithDwell, _) => {
+                anyhow::bail!("driver sine_with_dwell needs a scene of maneuver kind SineWithDwell")
+            }
+            (Driver::PathFollower, _) => anyhow::bail!(
+                "driver path_follower needs a scene of maneuver kind DoubleLaneChange"
+            ),
+        }
+        anyhow::ensure!(ticks >= 1, "ticks = 0 (allowed: 1 or more physics ticks a step)");
+        anyhow::ensure!(
+            (0.0..=250.0).contains(&speed_kmh),
+            "speed_kmh = {speed_kmh} (allowed: 0 to 250 km/h)"
+        );
+        Ok(Self {
+            driver,
+            action,
+            speed_kmh,
+            ticks,
+            facts: Facts::of(scene, car),
+            launch: None,
+            cars: vec![EnvCar::default(); n],
+            commands: vec![StepCommand::default(); n],
+        })
+    }
+
+    /// Numbers in an action: 1 (a yaw moment) or 2 (one per actuator).
+    pub fn action_width(&self) -> usize {
+        match self.action {
+            Action::YawMoment => 1,
+            Action::Actuators => 2,
+        }
+    }
+
+    /// One control step: the cars with `begin[i] != 0` start an episode (their row is its
+    /// start, no tick of theirs counts), the others run the step's ticks with `driver_input[i]`
+    /// and their action (the [`Self::action_width`] numbers from `actions[i * width]`, each
+    /// clipped to -1..1); returns every car's row of [`FIELDS`].
+    pub fn step(
+        &mut self,
+        cars: &mut dyn Cars,
+        driver_input: &[f64],
+        actions: &[f64],
+        begin: &[u8],
+    ) -> anyhow::Result<Vec<f64>> {
+        let n = cars.len();
+        let w = self.action_width();
+        anyhow::ensure!(
+            driver_input.len() == n && actions.len() == w * n && begin.len() == n,
+            "env_step: {} driver inputs, {} action numbers and {} begin flags for {n} cars \
+             (allowed: {n}, {} and {n})",
+            driver_input.len(),
+            actions.len(),
+            begin.len(),
+            w * n
+        );
+        let stepping: Vec<bool> = begin.iter().map(|&b| b == 0).collect();
+        for i in (0..n).filter(|&i| stepping[i]) {
+            anyhow::ensure!(
+                self.cars[i].in_episode,
+                "car {i} has no episode to step: begin one first"
+            );
+            anyhow::ensure!(
+                driver_input[i].is_finite(),
+                "car {i}: the driver's input is {} (allowed: a finite number)",
+                driver_input[i]
+            );
+            for (a, x) in actions[w * i..w * (i + 1)].iter().enumerate() {
+                anyhow::ensure!(
+                    x.is_finite(),
+                    "car {i}: action[{a}] = {x} (allowed: a finite number, -1 to 1)"
+                );
+            }
+        }
+        if stepping.iter().any(|&s| s) {
+            for i in 0..n {
+                let a = &actions[w * i..w * (i + 1)];
+                self.cars[i].moment_request_nm =
+                    if stepping[i] { self.moment_of(a) } else { 0.0 };
+            }
+            if self.driver == Driver::External {
+                // The steer holds through the step: one call of all its ticks, and the
+                // reference's lag stepped over the whole step (for a held input the same as
+                // tick by tick, to rounding).
+                for i in 0..n {
+                    self.commands[i] = if stepping[i] {
+                        let mut c =
+                            self.drive_command(cars, i, cars.time_s(i), driver_input[i]);
+                        c.actuators = self.actuators_of(i, &actions[w * i..w * (i + 1)]);
+                        c
+                    } else {
+                        // A car about to begin an episode: its ticks do not count.
+                        StepCommand::default()
+                    };
+                }
+                cars.tick(&self.commands, self.ticks)?;
+                let step_s = f64::from(self.ticks) * self.facts.dt_s;
+                for i in (0..n).filter(|&i| stepping[i]) {
+                    self.update_reference(cars, i, step_s);
+                }
+            } else {
+                // The scene's drivers steer tick by tick, from the last sample.
+                for _ in 0..self.ticks {
+                    for i in 0..n {
+                        self.commands[i] = if stepping[i] {
+                            let mut c =
+                                self.drive_command(cars, i, cars.time_s(i), driver_input[i]);
+                            c.actuators = self.actuators_of(i, &actions[w * i..w * (i + 1)]);
+                            c
+                        } else {
+                            StepCommand::default()
+                        };
+                    }
+                    cars.tick(&self.commands, 1)?;
+                    for i in (0..n).filter(|&i| stepping[i]) {
+                        self.update_reference(cars, i, self.facts.dt_s);
+                    }
+                }
+            }
+        }
+        if begin.iter().any(|&b| b != 0) {
+            let launch = match self.launch.take() {
+                Some(l) => l,
+                None => self.run_launch(cars, begin)?,
+            };
+            for i in (0..n).filter(|&i| !stepping[i]) {
+                cars.restore(i, &launch)?;
+                self.cars[i] = EnvCar {
+                    in_episode: true,
+                    ..EnvCar::default()
+                };
+                self.start_reference(cars, i);
+            }
+            self.launch = Some(launch);
+        }
+        let mut out = Vec::with_capacity(n * FIELDS.len());
+        for i in 0..n {
+            self.row(cars, i, &mut out);
+        }
+        Ok(out)
+    }
+
+    /// Runs the scene's launch on every car (all of them fresh: the first episodes), steered by
+    /// the driver, the actuators open, and keeps the first car's state at t = 0.
+    fn run_launch(&mut self, cars: &mut dyn Cars, begin: &[u8]) -> anyhow::Result<CarSnapshot> {
+        let n = cars.len();
+        anyhow::ensure!(
+            begin.iter().all(|&b| b != 0) && (0..n).all(|i| cars.sample(i).is_none()),
+            "the first episodes begin together, on fresh cars"
+        );
+        // Whole ticks to t >= 0: the first episode step starts in the measured part.
+        let launch_ticks = (cars.scene(0).maneuver.launch_s / self.facts.dt_s - 1e-9).ceil() as u64;
+        for _ in 0..launch_ticks {
+            for i in 0..n {
+                let t = cars.time_s(i);
+                self.commands[i] = self.drive_command(cars, i, t, 0.0);
+            }
+            cars.tick(&self.commands, 1)?;
+        }
+        cars.snapshot(0)
+    }
+
+    /// The driver's steer and drive for car `i`'s tick at scene time `t_s`, as the maneuver
+    /// kind's timeline writes them (`input`: the external steer, or the sine's signed amplitude).
+    fn drive_command(&self, cars: &dyn Cars, i: usize, t_s: f64, input: f64) -> StepCommand {
+        let scene = cars.scene(i);
+        let launching = |entry_kmh: f64| {
+            if t_s < 0.0 {
+                launch_speed_kmh(entry_kmh, scene.maneuver.launch_s, t_s)
+            } else {
+                entry_kmh
+            }
+        };
+        let mut c = StepCommand::default();
+        match (self.driver, &scene.maneuver.kind) {
+            (Driver::SineWithDwell, ManeuverKind::SineWithDwell(k)) => {
+                let k = SineWithDwell {
+                    amplitude_deg: input.abs(),
+                    direction: if input < 0.0 {
+                        SteerDirection::Right
+                    } else {
+                        SteerDirection::Left
+                    },
+                    ..k.clone()
+                };
+                c.steer_deg = k.steering_wheel_deg(t_s) / scene.vehicle.steering_ratio;
+                c.drive = if t_s >= k.start_s {
+                    // Throttle released at the beginning of steer: coasting.
+                    Drive::Throttle(0.0)
+                } else {
+                    Drive::TargetSpeedKmh(launching(k.speed_kmh))
+                };
+            }
+            (Driver::PathFollower, ManeuverKind::DoubleLaneChange(k)) => {
+                let trace = &cars.telemetry(i).maneuver;
+                c.steer_deg = match (&trace.path, cars.sample(i)) {
+                    (Some(path), Some(s)) => {
+                        let driver = PurePursuit {
+                            look_ahead_s: k.look_ahead_s,
+                            min_look_ahead_m: k.min_look_ahead_m,
+                            wheelbase_m: scene.vehicle.wheelbase_m,
+                        };
+                        // Pure pursuit steers the rear axle's centre.
+                        let h = s.heading_deg.to_radians();
+                        let b = self.facts.cg_to_rear_m;
+                        let rear = [s.x_m - b * h.cos(), s.y_m - b * h.sin()];
+                        driver
+                            .steer_rad(path, rear, h, s.speed_kmh / 3.6)
+                            .to_degrees()
+                    }
+                    _ => 0.0,
+                };
+                c.drive = if trace.entry.is_some() {
+                    // Throttle released at the entry gate.
+                    Drive::Throttle(0.0)
+                } else {
+                    Drive::TargetSpeedKmh(launching(k.entry_speed_kmh))
+                };
+            }
+            _ => {
+                c.steer_deg = if t_s < 0.0 { 0.0 } else { input };
+                c.drive = Drive::TargetSpeedKmh(launching(self.speed_kmh));
+            }
+        }
+        c
+    }
+
+    /// The yaw moment an action asks for (N m): the fraction of the envelope that way (0 for
+    /// the actuators' action).
+    fn moment_of(&self, a: &[f64]) -> f64 {
+        match self.action {
+            Action::YawMoment => {
+                let x = a[0].clamp(-1.0, 1.0);
+                let [left, right] = self.facts.envelope_nm;
+                if x >= 0.0 { x * left } else { x * right }
+            }
+            Action::Actuators => 0.0,
+        }
+    }
+
+    /// The actuators' command of car `i`'s action.
+    fn actuators_of(&self, i: usize, a: &[f64]) -> Actuators {
+        match self.action {
+            Action::YawMoment => Actuators::YawMomentNm(self.cars[i].moment_request_nm),
+            Action::Actuators => {
+                let f = self.facts.max_actuator_force_n;
+                Actuators::ForcesN([0, 1].map(|k| a[k].clamp(-1.0, 1.0).max(0.0) * f))
+            }
+        }
+    }
+
+    /// The reference at an episode's start: the shaped steer where the steer is.
+    fn start_reference(&mut self, cars: &dyn Cars, i: usize) {
+        let steer = cars
+            .sample(i)
+            .map_or(0.0, |s| s.command.steer_deg.to_radians());
+        self.cars[i].shaped_steer_rad = steer;
+        self.cars[i].yaw_rate_ref_radps = self.reference(cars, i);
+    }
+
+    /// The reference after `dt_s` of the last command's steer: the steer through the lag over
+    /// that time, then the reference of it.
+    fn update_reference(&mut self, cars: &dyn Cars, i: usize, dt_s: f64) {
+        let Some(s) = cars.sample(i) else { return };
+        let f = &self.facts;
+        self.cars[i].shaped_steer_rad = first_order_step(
+            self.cars[i].shaped_steer_rad,
+            s.command.steer_deg.to_radians(),
+            f.reference_time_constant_s,
+            dt_s,
+        );
+        self.cars[i].yaw_rate_ref_radps = self.reference(cars, i);
+    }
+
+    /// The reference yaw rate of car `i`'s last sample and shaped steer (rad/s).
+    fn reference(&self, cars: &dyn Cars, i: usize) -> f64 {
+        let Some(s) = cars.sample(i) else { return 0.0 };
+        let f = &self.facts;
+        let beta = s.sideslip_deg.to_radians();
+        let v = s.speed_kmh / 3.6 * beta.cos();
+        let (sum, n) = s
+            .wheels
+            .iter()
+            .filter(|w| w.fz_n > 0.0)
+            .fold((0.0, 0u32), |(a, n), w| (a + w.mu_scale, n + 1));
+        if n == 0 || v < 0.5 {
+            return 0.0;
+        }
+        let bound = grip_bound_radps(f.nominal_mu * sum / f64::from(n), f.grip_fraction, v);
+        reference_yaw_rate_radps(
+            v,
+            self.cars[i].shaped_steer_rad,
+            f.wheelbase_m,
+            f.target_gradient_rad_per_mps2,
+            bound,
+        )
+    }
+
+    /// Car `i`'s row of [`FIELDS`] onto `out`.
+    fn row(&self, cars: &dyn Cars, i: usize, out: &mut Vec<f64>) {
+        let status = cars.status(i);
+        let trace = &cars.telemetry(i).maneuver;
+        let stop_code = if !status.finished {
+            RUNNING
+        } else if status.diverged_at_s.is_some() {
+            DIVERGED
+        } else if status.rollover_at_s.is_some() {
+            ROLLED_OVER
+        } else if status.spin_at_s.is_some() {
+            SPUN
+        } else if trace.stop.is_some() {
+            MANEUVER_END
+        } else {
+            DURATION
+        };
+        let e = &self.cars[i];
+        let Some(s) = cars.sample(i) else {
+            out.extend(std::iter::repeat_n(0.0, FIELDS.len()));
+            return;
+        };
+        let r = s.yaw_rate_degps.to_radians();
+        out.extend_from_slice(&[
+            e.yaw_rate_ref_radps - r,
+            s.sideslip_deg.to_radians(),
+            r,
+            e.yaw_rate_ref_radps,
+            s.command.steer_deg.to_radians(),
+            s.speed_kmh / 3.6,
+            s.lateral_accel_mps2,
+            s.t_s,
+            s.x_m,
+            s.y_m,
+            s.heading_deg.to_radians(),
+            s.actuators[0].force_n,
+            s.actuators[1].force_n,
+            e.moment_request_nm,
+            s.drive_torque_nm,
+            trace.path_error_m,
+            trace.cones_down.len() as f64,
+            stop_code,
+            s.roll_deg.to_radians(),
+        ]);
+    }
+
+    /// Every car's episode is over (the simulator was reset): the next call must begin them.
+    pub fn forget_episodes(&mut self) {
+        for c in &mut self.cars {
+            c.in_episode = false;
+        }
+    }
+
+    /// Car `i`'s episode is over (its slot was reset).
+    pub fn forget_episode(&mut self, i: usize) {
+        if let Some(c) = self.cars.get_mut(i) {
+            c.in_episode = false;
+        }
+    }
+
+    /// The cones car `i` has knocked down, by id.
+    pub fn cones_down(cars: &dyn Cars, i: usize) -> Vec<usize> {
+        cars.telemetry(i)
+            .maneuver
+            .cones_down
+            .iter()
+            .map(|c| c.id)
+            .collect()
+    }
+}
