@@ -41,18 +41,11 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-/// A value that is `Send` only so that the GIL can be released around it: the stepping runs on
-/// the calling thread (`Python::detach` runs its closure there), and the simulators are
-/// `unsendable` pyclasses, which pyo3 never hands to another thread.
-struct OnThisThread<T>(T);
-// SAFETY: see the type's docs; the wrapped reference never leaves the thread that made it.
-unsafe impl<T> Send for OnThisThread<T> {}
-
 /// Runs `ticks` in slices with the GIL released, answering signals between slices.
 fn in_slices(
     py: Python<'_>,
     ticks: u32,
-    mut slice: impl FnMut(u32) -> Result<bool, StepError>,
+    mut slice: impl FnMut(u32) -> Result<bool, StepError> + Send,
 ) -> PyResult<()> {
     if ticks == 0 {
         return Err(PyValueError::new_err(
@@ -62,11 +55,7 @@ fn in_slices(
     let mut left = ticks;
     while left > 0 {
         let n = left.min(SLICE_TICKS);
-        let work = OnThisThread(&mut slice);
-        let done = py.detach(move || {
-            let work = work;
-            (work.0)(n)
-        });
+        let done = py.detach(|| slice(n));
         match done {
             Ok(true) => return Ok(()),
             Ok(false) => {}
@@ -285,7 +274,7 @@ fn env_scene(py: Python<'_>, text: &str, surface: &str) -> PyResult<PyScene> {
 
 /// One car driven from Python: `Simulator(scene)`; `step(command, ticks=1)`, `state()`,
 /// `history()`, `status()`, `reset()`. See the module docs for the command.
-#[pyclass(module = "tvdsim", name = "Simulator", unsendable)]
+#[pyclass(module = "tvdsim", name = "Simulator")]
 pub struct PySimulator {
     stepper: Stepper,
     command: StepCommand,
@@ -442,12 +431,8 @@ impl PySimulator {
         let driver = f64s(driver, "driver")?;
         let actions = f64s(actions, "actions")?;
         let core = self.env.as_mut().ok_or_else(not_configured)?;
-        let work = OnThisThread((core, &mut self.stepper));
-        let row = py.detach(move || {
-            let work = work;
-            let (core, stepper) = work.0;
-            core.step(stepper, &driver, &actions, begin)
-        });
+        let stepper = &mut self.stepper;
+        let row = py.detach(|| core.step(stepper, &driver, &actions, begin));
         let row = row.map_err(engine_error)?;
         Ok(PyBytes::new(py, &row.iter().flat_map(|x| x.to_ne_bytes()).collect::<Vec<u8>>()))
     }
@@ -462,12 +447,8 @@ impl PySimulator {
         begin: bool,
     ) -> PyResult<Vec<f64>> {
         let core = self.env.as_mut().ok_or_else(not_configured)?;
-        let work = OnThisThread((core, &mut self.stepper));
-        let row = py.detach(move || {
-            let work = work;
-            let (core, stepper) = work.0;
-            core.step(stepper, &[driver], &actions, &[u8::from(begin)])
-        });
+        let stepper = &mut self.stepper;
+        let row = py.detach(|| core.step(stepper, &[driver], &actions, &[u8::from(begin)]));
         row.map_err(engine_error)
     }
 
@@ -504,7 +485,7 @@ fn not_configured() -> PyErr {
 /// `history(i)`, `status(i)`, `reset_car(i, scene=None)`. Each car's run is, bit for bit, what a
 /// `Simulator` of its scene gives with the same commands. Every scene must have the same
 /// `step_s`.
-#[pyclass(module = "tvdsim", name = "BatchSimulator", unsendable)]
+#[pyclass(module = "tvdsim", name = "BatchSimulator")]
 pub struct PyBatchSimulator {
     batch: BatchStepper,
     commands: Vec<StepCommand>,
@@ -658,12 +639,8 @@ impl PyBatchSimulator {
         let driver = f64s(driver, "driver")?;
         let actions = f64s(actions, "actions")?;
         let core = self.env.as_mut().ok_or_else(not_configured)?;
-        let work = OnThisThread((core, &mut self.batch));
-        let rows = py.detach(move || {
-            let work = work;
-            let (core, batch) = work.0;
-            core.step(batch, &driver, &actions, begin)
-        });
+        let batch = &mut self.batch;
+        let rows = py.detach(|| core.step(batch, &driver, &actions, begin));
         let rows = rows.map_err(engine_error)?;
         Ok(PyBytes::new(py, &rows.iter().flat_map(|x| x.to_ne_bytes()).collect::<Vec<u8>>()))
     }

@@ -16,7 +16,11 @@
 //!
 //! [`Stepper`] drives one car from outside, tick by tick, with the commands a caller gives (a
 //! Python controller, a Gymnasium environment); [`BatchStepper`] many, in one app on the batch's
-//! sets. Both give what a headless run with the same commands gives, bit for bit.
+//! sets. Both give what a headless run with the same commands gives, bit for bit; a
+//! [`CarSnapshot`] of either's car is put back into either, for runs that go on from one state.
+//!
+//! An [`Interrupt`] requested from outside (the Python package's Ctrl-C) ends the headless and
+//! batch runs started under it at their next update.
 //!
 //! In `PreUpdate`, `Restart` starts runs and the hook `RunStarted` follows it (a recorder opens a
 //! segment on the [`RunStarted`] message). Features outside sim join the hooks from their own
@@ -26,6 +30,7 @@
 
 mod batch;
 mod batch_stepper;
+mod interrupt;
 mod maneuver;
 mod plugin;
 mod restart;
@@ -39,6 +44,8 @@ mod telemetry;
 
 pub use batch::{BATCH_CARS, BatchRun, batch_headless_app, run_batch};
 pub use batch_stepper::{BatchCar, BatchStepper};
+pub(crate) use interrupt::requested as interrupt_requested;
+pub use interrupt::{Interrupt, Interrupted};
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
