@@ -141,6 +141,23 @@ def test_options_are_checked_and_name_what_is_allowed():
     assert env.unwrapped.simulator.scene.driveline == "Rav-TVD"
 
 
+@pytest.mark.parametrize("surface", ("dry", "wet", "snow", "ice", "split_mu"))
+def test_every_surface_starts_its_episodes_at_speed_on_the_start_line(surface):
+    env = gymnasium.make("tvdsim/YawTrack-v0", surface=surface, episode_s=1.0)
+    obs, info = env.reset(seed=0)
+    # the launch, slower where the road is slippery, reaches the speed and holds the line
+    assert abs(obs[5] * 3.6 - 80.0) < 0.5, obs
+    assert abs(obs[1]) < 0.01 and abs(info["t_s"]) < 0.005
+    task = env.unwrapped.task
+    assert task.launch_accel_mps2 == pytest.approx({"dry": 1.5, "wet": 1.5, "snow": 0.75}.get(surface, 0.3))
+    row = env.unwrapped.simulator.state()
+    assert abs(row["y_m"]) < 0.05 and abs(row["heading_deg"]) < 0.2, (row["y_m"], row["heading_deg"])
+    # the road under the wheels is the surface's (split-mu: ice on the left, dry on the right)
+    mu = [row[f"{w}_mu_scale"] for w in ("fl", "fr", "rl", "rr")]
+    assert mu == {"dry": [1.0] * 4, "wet": [0.7] * 4, "snow": [0.25] * 4, "ice": [0.1] * 4,
+                  "split_mu": [0.1, 1.0, 0.1, 1.0]}[surface], mu
+
+
 def yaw_rate_after(env, action, steps=100, seed=2):
     env.reset(seed=seed)
     for _ in range(steps):

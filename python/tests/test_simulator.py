@@ -99,6 +99,15 @@ def test_a_schedule_scene_fed_its_own_schedule_gives_the_headless_run_bit_for_bi
     assert h["B1_force_n"].max() == 4000.0
 
 
+def test_the_history_csv_is_the_clis_csv_of_the_scene_byte_for_byte(cli, tmp_path):
+    path = tmp_path / "stepping.ron"
+    path.write_text(SCENE_RON)
+    cli("run", str(path), "--out", str(tmp_path), "--quiet")
+    sim = tvdsim.Simulator(tvdsim.load_scene(path))
+    drive_schedule(sim)
+    assert sim.history_csv() == (tmp_path / "stepping-bit-for-bit.csv").read_text()
+
+
 def test_a_step_of_many_ticks_is_the_same_as_as_many_steps_of_one():
     a, b = tvdsim.Simulator(scene()), tvdsim.Simulator(scene())
     command = {"target_speed_kmh": 50.0, "steer_deg": 2.0, "yaw_moment_nm": 400.0}

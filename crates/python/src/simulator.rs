@@ -38,6 +38,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySimulator>()?;
     m.add_class::<PyBatchSimulator>()?;
     m.add_function(wrap_pyfunction!(env_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(surface_friction, m)?)?;
+    m.add_function(wrap_pyfunction!(launch_distance_m, m)?)?;
     Ok(())
 }
 
@@ -181,11 +183,13 @@ fn f64s(bytes: &[u8], what: &str) -> PyResult<Vec<f64>> {
 }
 
 /// The environments' fast path, shared by both simulators.
+#[allow(clippy::too_many_arguments)]
 fn env_configure_core(
     driver: &str,
     action: &str,
     speed_kmh: f64,
     ticks: u32,
+    launch_accel_mps2: f64,
     scene: &Scene,
     car: &tvdsim_engine::vehicle::Car,
     n: usize,
@@ -198,7 +202,7 @@ fn env_configure_core(
     let a = Action::named(action).ok_or_else(|| {
         PyValueError::new_err(format!("action {action:?} (allowed: yaw_moment, actuators)"))
     })?;
-    EnvCore::new(d, a, speed_kmh, ticks, scene, car, n).map_err(engine_error)
+    EnvCore::new(d, a, speed_kmh, ticks, launch_accel_mps2, scene, car, n).map_err(engine_error)
 }
 
 fn env_info_dict<'py>(py: Python<'py>, core: &EnvCore, cars: &dyn Cars) -> PyResult<Bound<'py, PyDict>> {
@@ -270,6 +274,28 @@ fn env_scene(py: Python<'_>, text: &str, surface: &str) -> PyResult<PyScene> {
     })?;
     validate_scene(&scene).map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
     Ok(PyScene { scene })
+}
+
+/// The friction scales of the engine's named surface `name` (relative to dry asphalt): the
+/// base's, then each region's.
+#[pyfunction]
+fn surface_friction(name: &str) -> PyResult<Vec<f64>> {
+    let s = SurfaceSpec::named(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "surface {name:?} (allowed: {})",
+            SurfaceSpec::names().join(", ")
+        ))
+    })?;
+    Ok(std::iter::once(s.base.scale())
+        .chain(s.regions.iter().map(|r| r.grip.scale()))
+        .collect())
+}
+
+/// How far a maneuver kind's launch to `entry_kmh` over `launch_s` carries the car by t = 0 (m),
+/// as the scene's validation reckons it (`scene::launch_distance_m`: the kinds' 1.5 m/s^2).
+#[pyfunction]
+fn launch_distance_m(entry_kmh: f64, launch_s: f64) -> f64 {
+    tvdsim_engine::scene::launch_distance_m(entry_kmh, launch_s)
 }
 
 /// One car driven from Python: `Simulator(scene)`; `step(command, ticks=1)`, `state()`,
@@ -397,13 +423,23 @@ impl PySimulator {
 
     /// The environments' fast path: sets the driver (`external`, `sine_with_dwell`,
     /// `path_follower`), the action mode (`yaw_moment`, `actuators`), the speed the external
-    /// driver holds (km/h) and the ticks of a control step.
-    fn env_configure(&mut self, driver: &str, action: &str, speed_kmh: f64, ticks: u32) -> PyResult<()> {
+    /// driver holds (km/h), the ticks of a control step and the launch's acceleration (m/s^2,
+    /// at most the maneuver kinds' 1.5).
+    #[pyo3(signature = (driver, action, speed_kmh, ticks, launch_accel_mps2 = 1.5))]
+    fn env_configure(
+        &mut self,
+        driver: &str,
+        action: &str,
+        speed_kmh: f64,
+        ticks: u32,
+        launch_accel_mps2: f64,
+    ) -> PyResult<()> {
         let core = env_configure_core(
             driver,
             action,
             speed_kmh,
             ticks,
+            launch_accel_mps2,
             self.stepper.scene(),
             self.stepper.car(),
             1,
@@ -606,13 +642,22 @@ impl PyBatchSimulator {
     }
 
     /// As `Simulator.env_configure`, for every car.
-    fn env_configure(&mut self, driver: &str, action: &str, speed_kmh: f64, ticks: u32) -> PyResult<()> {
+    #[pyo3(signature = (driver, action, speed_kmh, ticks, launch_accel_mps2 = 1.5))]
+    fn env_configure(
+        &mut self,
+        driver: &str,
+        action: &str,
+        speed_kmh: f64,
+        ticks: u32,
+        launch_accel_mps2: f64,
+    ) -> PyResult<()> {
         let first = self.car(0)?;
         let core = env_configure_core(
             driver,
             action,
             speed_kmh,
             ticks,
+            launch_accel_mps2,
             first.scene(),
             first.car(),
             self.batch.len(),

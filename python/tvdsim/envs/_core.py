@@ -27,6 +27,7 @@ def build_simulator(task, n: int, batch: bool):
         action=task.action,
         speed_kmh=task.speed_kmh,
         ticks=task.ticks,
+        launch_accel_mps2=task.launch_accel_mps2,
     )
     info = sim.env_info()
     task.configure(info)

@@ -34,10 +34,28 @@ def _box(low, high):
     )
 
 
-def launch_s(speed_kmh: float) -> float:
-    """The maneuver kinds' launch (``scene::min_launch_s``: from rest at 1.5 m/s^2, then 2 s at
-    speed), rounded up to whole physics ticks."""
-    need = speed_kmh / 3.6 / 1.5 + 2.0
+def _native():
+    from .. import _native
+
+    return _native
+
+
+#: The maneuver kinds' launch acceleration (m/s^2, ``scene::LAUNCH_ACCEL_MPS2``).
+KIND_LAUNCH_ACCEL_MPS2 = 1.5
+
+
+def launch_accel_mps2(surface: str) -> float:
+    """The launch's acceleration on a surface: the maneuver kinds' 1.5 m/s^2 where the road
+    carries it (dry, wet), else 3 m/s^2 times the surface's lowest friction scale (snow 0.75,
+    ice and split-mu 0.3), about 0.7 of what the rear axle's share of the weight (44 %) holds
+    there with the tire's friction of 1.0: a launch that does not spin the wheels."""
+    return min(KIND_LAUNCH_ACCEL_MPS2, 3.0 * min(_native().surface_friction(surface)))
+
+
+def launch_s(speed_kmh: float, accel_mps2: float) -> float:
+    """The launch: from rest at `accel_mps2` to `speed_kmh`, then 2 s at speed (the maneuver
+    kinds' ``scene::min_launch_s`` at their acceleration), in whole physics ticks."""
+    need = speed_kmh / 3.6 / accel_mps2 + 2.0
     return math.ceil(need / opt.STEP_S - 1e-9) * opt.STEP_S
 
 
@@ -102,6 +120,8 @@ class Task:
         self.effort_weight = opt.number("effort_weight", effort_weight, 0.0, 1e6, "")
         self.spin_sideslip = math.radians(opt.number("spin_sideslip_deg", spin_sideslip_deg, 1.0, 90.0, "degrees"))
         self.spin_penalty = opt.number("spin_penalty", spin_penalty, 0.0, 1e6, "")
+        self.launch_accel_mps2 = launch_accel_mps2(self.surface)
+        self.launch_s = launch_s(self.speed_kmh, self.launch_accel_mps2)
 
     # -- the scene and the car ------------------------------------------------------------------
 
@@ -266,7 +286,7 @@ class YawTrack(Task):
         # The engine stops a run at its duration; the episode truncates first.
         return (
             f'Scene(name: "YawTrack", driveline: (kind: {self.driveline}), '
-            f"maneuver: (launch_s: {launch_s(self.speed_kmh)!r}), duration_s: {self.episode_s + 2.0!r}, "
+            f"maneuver: (launch_s: {self.launch_s!r}), duration_s: {self.episode_s + 2.0!r}, "
             f"step_s: {opt.STEP_S!r}, output: (y_at_s: [], sample_every_s: 1.0))"
         )
 
@@ -353,7 +373,7 @@ class SineDwell(Task):
         # The amplitude and the direction are each episode's, given to the driver every step.
         return (
             f'Scene(name: "SineDwell", driveline: (kind: {self.driveline}), '
-            f"maneuver: (launch_s: {launch_s(self.speed_kmh)!r}, kind: SineWithDwell((speed_kmh: {self.speed_kmh!r}, "
+            f"maneuver: (launch_s: {self.launch_s!r}, kind: SineWithDwell((speed_kmh: {self.speed_kmh!r}, "
             f"start_s: {self.START_S!r}, frequency_hz: {self.FREQUENCY_HZ!r}, dwell_s: {self.DWELL_S!r}))), "
             f"duration_s: {self.episode_s + 1.0!r}, step_s: {opt.STEP_S!r}, output: (y_at_s: [], sample_every_s: 1.0))"
         )
@@ -410,7 +430,8 @@ class DoubleLaneChange(Task):
     + w_u sum (F_i / F_max)^2] - cone_cost * (cones newly down)`` with ``w_p`` = ``path_weight``
     (1), ``w_r`` 0.25 here (the path is what counts), ``cone_cost`` 1; a spin costs
     ``spin_penalty``. Terminated when the course is passed (the engine's end of the maneuver,
-    20 m past the exit gate) or on a spin; truncated after ``episode_s`` (10).
+    20 m past the exit gate) or on a spin; truncated after ``episode_s`` (default: the time to
+    the end of the course at the entry speed, and 3 s more).
     """
 
     name = "DoubleLaneChange"
@@ -422,23 +443,29 @@ class DoubleLaneChange(Task):
     )
     LEAD_S = 2.0
 
-    def __init__(self, speed_kmh=60.0, episode_s=10.0, path_weight=1.0, cone_cost=1.0, yaw_weight=0.25, **kw):
+    def __init__(self, speed_kmh=60.0, episode_s=None, path_weight=1.0, cone_cost=1.0, yaw_weight=0.25, **kw):
         super().__init__(speed_kmh=speed_kmh, yaw_weight=yaw_weight, **kw)
-        self.episode_s = opt.number("episode_s", episode_s, 1.0, 600.0, "s")
         self.path_weight = opt.number("path_weight", path_weight, 0.0, 1e6, "")
         self.cone_cost = opt.number("cone_cost", cone_cost, 0.0, 1e6, "")
+        v = self.speed_kmh / 3.6
+        ramp = v / self.launch_accel_mps2
+        # Where the launch leaves the car (its ramp, then the rest at speed), and the approach:
+        # LEAD_S at speed to the entry gate, at least what the scene's validation asks (the
+        # kinds' launch distance and a second at speed).
+        launched = 0.5 * self.launch_accel_mps2 * ramp * ramp + v * (self.launch_s - ramp)
+        self.approach_m = max(launched + self.LEAD_S * v, _native().launch_distance_m(self.speed_kmh, self.launch_s) + v + 0.01)
+        if episode_s is None:
+            # to the entry gate, the course (61 m) and the 20 m past it at the entry speed, and 3 s
+            # for the coast's loss of speed
+            episode_s = (self.approach_m - launched + 81.0) / v + 3.0
+        self.episode_s = opt.number("episode_s", episode_s, 1.0, 600.0, "s")
         self.max_steps = int(round(self.episode_s * self.control_hz))
 
     def scene_ron(self) -> str:
-        v = self.speed_kmh / 3.6
-        launch = launch_s(self.speed_kmh)
-        ramp = v / 1.5
-        # scene::launch_distance_m, and LEAD_S at speed before the entry gate
-        approach = 0.5 * 1.5 * ramp * ramp + v * (launch - ramp) + self.LEAD_S * v
         return (
             f'Scene(name: "DoubleLaneChange", driveline: (kind: {self.driveline}), '
-            f"maneuver: (launch_s: {launch!r}, kind: DoubleLaneChange((entry_speed_kmh: {self.speed_kmh!r}, "
-            f"approach_m: {approach!r}))), duration_s: {self.episode_s + 1.0!r}, step_s: {opt.STEP_S!r}, "
+            f"maneuver: (launch_s: {self.launch_s!r}, kind: DoubleLaneChange((entry_speed_kmh: {self.speed_kmh!r}, "
+            f"approach_m: {self.approach_m!r}))), duration_s: {self.episode_s + 1.0!r}, step_s: {opt.STEP_S!r}, "
             "output: (y_at_s: [], sample_every_s: 1.0))"
         )
 

@@ -22,17 +22,20 @@
 //!   understeer gradient of [`YawController::target_gradient_rad_per_mps2`], the grip bound
 //!   [`grip_bound_radps`] with the tire's nominal friction times the mean friction scale under the
 //!   wheels in contact), updated after every tick from its sample.
-//! - Episodes: the first episode runs the scene's launch (from rest to the entry speed, the
-//!   maneuver kinds' ramp and settling, steered by the driver) and keeps the car's state at t = 0
-//!   ([`CarSnapshot`]); every episode starts from that state.
+//! - Episodes: the first episode runs the launch (from rest to the entry speed at the launch
+//!   acceleration, the maneuver kinds' ramp: their 1.5 m/s^2 unless the environment asks for
+//!   less on a slippery road, then held to t = 0) and keeps the car's state at t = 0
+//!   ([`CarSnapshot`]); every episode starts from that state. Through the launch the path
+//!   follower follows its course; the other drivers hold the start line (y = 0) with the same
+//!   pure-pursuit driver, so that a split-mu launch does not turn the car before its episode.
 
-use tvdsim_engine::scene::{ManeuverKind, Scene, SineWithDwell, SteerDirection, launch_speed_kmh};
+use tvdsim_engine::scene::{LAUNCH_ACCEL_MPS2, ManeuverKind, Scene, SineWithDwell, SteerDirection};
 use tvdsim_engine::sim::{
     Actuators, BatchStepper, CarSnapshot, Drive, Sample, SimStatus, StepCommand, Stepper, Telemetry,
 };
 use tvdsim_engine::vehicle::{
-    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, PurePursuit, YawController, first_order_step,
-    grip_bound_radps, reference_yaw_rate_radps,
+    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, FAR_M, PurePursuit, TargetPath, YawController,
+    first_order_step, grip_bound_radps, reference_yaw_rate_radps,
 };
 
 /// The numbers of each car's row, in order; the first seven are the environments'
@@ -306,6 +309,9 @@ pub struct EnvCore {
     action: Action,
     speed_kmh: f64,
     ticks: u32,
+    launch_accel_mps2: f64,
+    /// The start line the launch holds (the external and sine drivers).
+    start_line: TargetPath,
     /// The facts of the first car (every car of an environment runs the same scene).
     pub facts: Facts,
     launch: Option<CarSnapshot>,
@@ -314,12 +320,14 @@ pub struct EnvCore {
 }
 
 impl EnvCore {
-    /// The fast path for `n` cars of `scene`, built as `car`.
+    /// The fast path for `n` cars of `scene`, built as `car`, launched at `launch_accel_mps2`.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         driver: Driver,
         action: Action,
         speed_kmh: f64,
         ticks: u32,
+        launch_accel_mps2: f64,
         scene: &Scene,
         car: &Car,
         n: usize,
@@ -340,11 +348,31 @@ impl EnvCore {
             (0.0..=250.0).contains(&speed_kmh),
             "speed_kmh = {speed_kmh} (allowed: 0 to 250 km/h)"
         );
+        anyhow::ensure!(
+            launch_accel_mps2 > 0.0 && launch_accel_mps2 <= LAUNCH_ACCEL_MPS2,
+            "launch_accel_mps2 = {launch_accel_mps2} (allowed: above 0, up to the maneuver \
+             kinds' {LAUNCH_ACCEL_MPS2} m/s^2)"
+        );
+        let entry_kmh = match &scene.maneuver.kind {
+            ManeuverKind::SineWithDwell(k) => k.speed_kmh,
+            ManeuverKind::DoubleLaneChange(k) => k.entry_speed_kmh,
+            _ => speed_kmh,
+        };
+        let need_s = entry_kmh / 3.6 / launch_accel_mps2;
+        anyhow::ensure!(
+            scene.maneuver.launch_s >= need_s - 1e-9,
+            "the scene's launch_s = {} s is too short to reach {entry_kmh} km/h at {} m/s^2 \
+             (allowed: {need_s:.3} s or more)",
+            scene.maneuver.launch_s,
+            launch_accel_mps2
+        );
         Ok(Self {
             driver,
             action,
             speed_kmh,
             ticks,
+            launch_accel_mps2,
+            start_line: TargetPath::new(vec![[-FAR_M, 0.0], [FAR_M, 0.0]], false),
             facts: Facts::of(scene, car),
             launch: None,
             cars: vec![EnvCar::default(); n],
@@ -492,9 +520,12 @@ impl EnvCore {
     /// kind's timeline writes them (`input`: the external steer, or the sine's signed amplitude).
     fn drive_command(&self, cars: &dyn Cars, i: usize, t_s: f64, input: f64) -> StepCommand {
         let scene = cars.scene(i);
+        let launch_s = scene.maneuver.launch_s;
+        // The maneuver kinds' launch (`scene::launch_speed_kmh`, the same expression) at the
+        // environment's acceleration.
         let launching = |entry_kmh: f64| {
             if t_s < 0.0 {
-                launch_speed_kmh(entry_kmh, scene.maneuver.launch_s, t_s)
+                (self.launch_accel_mps2 * 3.6 * (t_s + launch_s)).clamp(0.0, entry_kmh)
             } else {
                 entry_kmh
             }
@@ -511,7 +542,11 @@ impl EnvCore {
                     },
                     ..k.clone()
                 };
-                c.steer_deg = k.steering_wheel_deg(t_s) / scene.vehicle.steering_ratio;
+                c.steer_deg = if t_s < 0.0 {
+                    self.follow(cars, i, &self.start_line, 1.0, 4.0)
+                } else {
+                    k.steering_wheel_deg(t_s) / scene.vehicle.steering_ratio
+                };
                 c.drive = if t_s >= k.start_s {
                     // Throttle released at the beginning of steer: coasting.
                     Drive::Throttle(0.0)
@@ -521,23 +556,9 @@ impl EnvCore {
             }
             (Driver::PathFollower, ManeuverKind::DoubleLaneChange(k)) => {
                 let trace = &cars.telemetry(i).maneuver;
-                c.steer_deg = match (&trace.path, cars.sample(i)) {
-                    (Some(path), Some(s)) => {
-                        let driver = PurePursuit {
-                            look_ahead_s: k.look_ahead_s,
-                            min_look_ahead_m: k.min_look_ahead_m,
-                            wheelbase_m: scene.vehicle.wheelbase_m,
-                        };
-                        // Pure pursuit steers the rear axle's centre.
-                        let h = s.heading_deg.to_radians();
-                        let b = self.facts.cg_to_rear_m;
-                        let rear = [s.x_m - b * h.cos(), s.y_m - b * h.sin()];
-                        driver
-                            .steer_rad(path, rear, h, s.speed_kmh / 3.6)
-                            .to_degrees()
-                    }
-                    _ => 0.0,
-                };
+                c.steer_deg = trace.path.as_ref().map_or(0.0, |path| {
+                    self.follow(cars, i, path, k.look_ahead_s, k.min_look_ahead_m)
+                });
                 c.drive = if trace.entry.is_some() {
                     // Throttle released at the entry gate.
                     Drive::Throttle(0.0)
@@ -546,11 +567,42 @@ impl EnvCore {
                 };
             }
             _ => {
-                c.steer_deg = if t_s < 0.0 { 0.0 } else { input };
+                c.steer_deg = if t_s < 0.0 {
+                    self.follow(cars, i, &self.start_line, 1.0, 4.0)
+                } else {
+                    input
+                };
                 c.drive = Drive::TargetSpeedKmh(launching(self.speed_kmh));
             }
         }
         c
+    }
+
+    /// The pure-pursuit driver's steer (degrees) for car `i` on `path`, from its last sample, as
+    /// `sim`'s timeline steers a path kind (0 before the first sample).
+    fn follow(
+        &self,
+        cars: &dyn Cars,
+        i: usize,
+        path: &TargetPath,
+        look_ahead_s: f64,
+        min_look_ahead_m: f64,
+    ) -> f64 {
+        let Some(s) = cars.sample(i) else {
+            return 0.0;
+        };
+        let driver = PurePursuit {
+            look_ahead_s,
+            min_look_ahead_m,
+            wheelbase_m: self.facts.wheelbase_m,
+        };
+        // Pure pursuit steers the rear axle's centre.
+        let h = s.heading_deg.to_radians();
+        let b = self.facts.cg_to_rear_m;
+        let rear = [s.x_m - b * h.cos(), s.y_m - b * h.sin()];
+        driver
+            .steer_rad(path, rear, h, s.speed_kmh / 3.6)
+            .to_degrees()
     }
 
     /// The yaw moment an action asks for (N m): the fraction of the envelope that way (0 for
