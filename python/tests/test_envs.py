@@ -121,6 +121,31 @@ def test_the_vector_env_is_n_single_envs_bit_for_bit_with_next_step_autoreset(en
     venv.close()
 
 
+def test_the_same_step_autoreset_is_the_single_envs_reset_in_the_step_that_ended():
+    n, kw = 3, SHORT["tvdsim/YawTrack-v0"]
+    venv = gymnasium.make_vec("tvdsim/YawTrack-v0", num_envs=n, vectorization_mode="vector_entry_point",
+                              autoreset_mode="same_step", **kw)
+    assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
+    singles = [gymnasium.make("tvdsim/YawTrack-v0", **kw) for _ in range(n)]
+    vobs, _ = venv.reset(seed=7)
+    for i, e in enumerate(singles):
+        assert np.array_equal(bits(vobs[i]), bits(e.reset(seed=7 + i)[0]))
+    rng = np.random.default_rng(3)
+    resets = 0
+    for step in range(120):  # 1 s episodes: two resets a car
+        actions = rng.uniform(-1, 1, size=(n, 1)).astype(np.float32)
+        vobs, vrew, vterm, vtrunc, info = venv.step(actions)
+        for i, e in enumerate(singles):
+            o, r, term, trunc, _ = e.step(actions[i])
+            assert bits(vrew[i]) == bits(np.float64(r)) and (vterm[i], vtrunc[i]) == (term, trunc)
+            if term or trunc:
+                assert info["_final_obs"][i] and np.array_equal(bits(info["final_obs"][i]), bits(o))
+                o, _ = e.reset()
+                resets += 1
+            assert np.array_equal(bits(vobs[i]), bits(o)), (step, i)
+    assert resets >= 2 * n
+
+
 def test_options_are_checked_and_name_what_is_allowed():
     with pytest.raises(ValueError, match="driveline=.*Rav-TVD"):
         gymnasium.make("tvdsim/YawTrack-v0", driveline="LSD")
@@ -220,6 +245,46 @@ def test_the_lane_change_counts_cones_and_ends_past_the_course():
     while not (term or trunc):
         _, r, term, trunc, info = fast.step(np.zeros(1, dtype=np.float32))
     assert info["cones_down"] > 0, info
+
+
+def episode_trace(env, **reset):
+    """(t, y, yaw rate) after every step of a zero-action episode, and the last info."""
+    env.reset(seed=0, **reset)
+    t, y, r = [], [], []
+    term = trunc = False
+    while not (term or trunc):
+        _, _, term, trunc, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+        s = env.unwrapped.simulator.state()
+        t.append(s["t_s"])
+        y.append(s["y_m"])
+        r.append(s["yaw_rate_degps"])
+    return np.array(t), np.array(y), np.array(r), info
+
+
+def test_the_scene_drivers_drive_as_the_engines_maneuver_runs():
+    # The lane change: the environment's path follower, zero action, against `tvdsim.run` of
+    # its own scene (the engine's maneuver: launch, pure pursuit, throttle released at the gate).
+    env = gymnasium.make("tvdsim/DoubleLaneChange-v0", speed_kmh=55.0)
+    task = env.unwrapped.task
+    scene = tvdsim._native.env_scene(task.scene_ron(), task.surface)
+    run = tvdsim.run(scene.with_params({"output.sample_every_s": 0.02}))
+    t, y, _, info = episode_trace(env)
+    ref = run.telemetry
+    # the same cones down, the same path to the rounding of the episode's restored start
+    assert info["cones_down"] == run.summary["metrics"]["cones_down"] > 0
+    assert np.abs(y - np.interp(t, ref["t_s"], ref["y_m"])).max() < 0.01
+    assert abs(t[-1] - ref["t_s"][-1]) < 0.05  # both end 20 m past the exit gate
+    # The sine with dwell at 4 A to the right, against the engine's run of that sine.
+    env = gymnasium.make("tvdsim/SineDwell-v0", speed_kmh=80.0)
+    task = env.unwrapped.task
+    t, y, r, _ = episode_trace(env, options={"amplitude_a": 4.0})
+    amplitude = float(abs(task.signed_amplitude_deg[0]))
+    direction = "Left" if task.signed_amplitude_deg[0] > 0 else "Right"
+    text = task.scene_ron().replace("dwell_s: 0.5", f"dwell_s: 0.5, amplitude_deg: {amplitude!r}, direction: {direction}")
+    ref = tvdsim.run(tvdsim.Scene.from_ron(text).with_params({"output.sample_every_s": 0.02})).telemetry
+    assert np.abs(r).max() > 10.0
+    assert np.abs(r - np.interp(t, ref["t_s"], ref["yaw_rate_degps"])).max() < 0.05
+    assert np.abs(y - np.interp(t, ref["t_s"], ref["y_m"])).max() < 0.01
 
 
 # ---- the learning check -------------------------------------------------------------------------

@@ -272,3 +272,28 @@ def test_a_signal_stops_a_long_step_between_slices():
     # 600 000 ticks would take tens of seconds; the signal ended it within a slice.
     assert took < 2.0, took
     assert 0 < sim.tick < 600_000
+
+
+# ---- docs/python.md's stepping examples ------------------------------------------------------
+
+
+def stepping_examples() -> list[str]:
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "python.md").read_text()
+    part = text[text.index("<!-- stepping examples:") : text.index("<!-- end of the stepping examples -->")]
+    return re.findall(r"```python\n(.*?)```", part, flags=re.S)
+
+
+@pytest.mark.parametrize("k", range(len(stepping_examples())))
+def test_the_docs_stepping_examples_run(k, monkeypatch):
+    import contextlib
+    import io
+    from pathlib import Path
+
+    monkeypatch.chdir(Path(__file__).resolve().parents[2])
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(stepping_examples()[k], f"docs/python.md stepping example {k}", "exec"), {})
+    assert out.getvalue()

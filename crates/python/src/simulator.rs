@@ -1,9 +1,10 @@
 //! The stepping API: `Simulator` (one car driven from Python, the engine's [`Stepper`]) and
 //! `BatchSimulator` (many cars in one engine World, its [`BatchStepper`], one call a step for all
-//! of them), and the Gymnasium environments' fast path ([`env`]).
+//! of them), and the Gymnasium environments' fast path (`simulator/env.rs`).
 //!
-//! A command is a dict ([`command`]): `steer_deg`; one of `target_speed_kmh`, `throttle`,
-//! `drive_torque_nm`; one of `actuator_n` (two forces), `yaw_moment_nm`, `yaw_control` (True).
+//! A command is a dict (`simulator/command.rs`): `steer_deg`; one of `target_speed_kmh`,
+//! `throttle`, `drive_torque_nm`; one of `actuator_n` (two forces), `yaw_moment_nm`,
+//! `yaw_control` (True).
 //! The keys a step gives replace those of the command in force, the others hold (a new
 //! simulator holds straight ahead, 0 km/h, the actuators open). The engine checks every value
 //! (NaN, ranges) before any tick runs and the error names the field: `ValueError`.
@@ -200,12 +201,18 @@ fn env_configure_core(
         ))
     })?;
     let a = Action::named(action).ok_or_else(|| {
-        PyValueError::new_err(format!("action {action:?} (allowed: yaw_moment, actuators)"))
+        PyValueError::new_err(format!(
+            "action {action:?} (allowed: yaw_moment, actuators)"
+        ))
     })?;
     EnvCore::new(d, a, speed_kmh, ticks, launch_accel_mps2, scene, car, n).map_err(engine_error)
 }
 
-fn env_info_dict<'py>(py: Python<'py>, core: &EnvCore, cars: &dyn Cars) -> PyResult<Bound<'py, PyDict>> {
+fn env_info_dict<'py>(
+    py: Python<'py>,
+    core: &EnvCore,
+    cars: &dyn Cars,
+) -> PyResult<Bound<'py, PyDict>> {
     let f = &core.facts;
     let d = PyDict::new(py);
     d.set_item("fields", FIELDS.to_vec())?;
@@ -213,7 +220,10 @@ fn env_info_dict<'py>(py: Python<'py>, core: &EnvCore, cars: &dyn Cars) -> PyRes
     d.set_item("dt_s", f.dt_s)?;
     d.set_item("wheelbase_m", f.wheelbase_m)?;
     d.set_item("steering_ratio", f.steering_ratio)?;
-    d.set_item("understeer_gradient_rad_per_mps2", f.model_gradient_rad_per_mps2)?;
+    d.set_item(
+        "understeer_gradient_rad_per_mps2",
+        f.model_gradient_rad_per_mps2,
+    )?;
     d.set_item(
         "target_understeer_gradient_rad_per_mps2",
         f.target_gradient_rad_per_mps2,
@@ -223,17 +233,27 @@ fn env_info_dict<'py>(py: Python<'py>, core: &EnvCore, cars: &dyn Cars) -> PyRes
     d.set_item("grip_fraction", f.grip_fraction)?;
     d.set_item("reference_time_constant_s", f.reference_time_constant_s)?;
     d.set_item("max_actuator_force_n", f.max_actuator_force_n)?;
-    d.set_item("yaw_moment_envelope_nm", (f.envelope_nm[0], f.envelope_nm[1]))?;
+    d.set_item(
+        "yaw_moment_envelope_nm",
+        (f.envelope_nm[0], f.envelope_nm[1]),
+    )?;
     d.set_item("actuators", f.actuators)?;
     d.set_item("actuator_names", f.actuator_names.clone())?;
-    d.set_item("outline_m", (f.outline_m[0], f.outline_m[1], f.outline_m[2]))?;
+    d.set_item(
+        "outline_m",
+        (f.outline_m[0], f.outline_m[1], f.outline_m[2]),
+    )?;
     let trace = &cars.telemetry(0).maneuver;
     match &trace.course {
         Some(course) => {
             let c = PyDict::new(py);
             c.set_item(
                 "cones",
-                course.cones.iter().map(|k| (k.xy_m[0], k.xy_m[1])).collect::<Vec<_>>(),
+                course
+                    .cones
+                    .iter()
+                    .map(|k| (k.xy_m[0], k.xy_m[1]))
+                    .collect::<Vec<_>>(),
             )?;
             c.set_item("cone_radius_m", tvdsim_engine::scene::CONE_RADIUS_M)?;
             c.set_item(
@@ -264,8 +284,8 @@ fn env_info_dict<'py>(py: Python<'py>, core: &EnvCore, cars: &dyn Cars) -> PyRes
 /// `surface` (`dry`, `wet`, `snow`, `ice`, `split_mu`), checked as a scene file is.
 #[pyfunction]
 fn env_scene(py: Python<'_>, text: &str, surface: &str) -> PyResult<PyScene> {
-    let mut scene = parse_scene_file(text, std::path::Path::new("<env>"))
-        .map_err(|e| scene_error(py, &e))?;
+    let mut scene =
+        parse_scene_file(text, std::path::Path::new("<env>")).map_err(|e| scene_error(py, &e))?;
     scene.surface = SurfaceSpec::named(surface).ok_or_else(|| {
         PyValueError::new_err(format!(
             "surface {surface:?} (allowed: {})",
@@ -470,7 +490,12 @@ impl PySimulator {
         let stepper = &mut self.stepper;
         let row = py.detach(|| core.step(stepper, &driver, &actions, begin));
         let row = row.map_err(engine_error)?;
-        Ok(PyBytes::new(py, &row.iter().flat_map(|x| x.to_ne_bytes()).collect::<Vec<u8>>()))
+        Ok(PyBytes::new(
+            py,
+            &row.iter()
+                .flat_map(|x| x.to_ne_bytes())
+                .collect::<Vec<u8>>(),
+        ))
     }
 
     /// `env_step` with numbers: the driver's input, the action's numbers, whether the car begins
@@ -491,7 +516,9 @@ impl PySimulator {
     /// The ids of the cones the car has knocked down (the lane change's course).
     fn env_cones_down(&self, i: usize) -> PyResult<Vec<usize>> {
         if i != 0 {
-            return Err(PyIndexError::new_err(format!("car {i}: a Simulator has car 0 only")));
+            return Err(PyIndexError::new_err(format!(
+                "car {i}: a Simulator has car 0 only"
+            )));
         }
         Ok(EnvCore::cones_down(&self.stepper, 0))
     }
@@ -567,7 +594,13 @@ impl PyBatchSimulator {
         let mut next = self.commands.clone();
         for (i, c) in commands.iter().enumerate() {
             if let Some(d) = c {
-                let max = self.batch.car(i).expect("car").car().params.max_drive_torque_nm;
+                let max = self
+                    .batch
+                    .car(i)
+                    .expect("car")
+                    .car()
+                    .params
+                    .max_drive_torque_nm;
                 next[i] = command::update(&self.commands[i], d, max)
                     .map_err(|e| PyValueError::new_err(format!("car {i}: {}", e.value(py))))?;
             }
@@ -687,7 +720,13 @@ impl PyBatchSimulator {
         let batch = &mut self.batch;
         let rows = py.detach(|| core.step(batch, &driver, &actions, begin));
         let rows = rows.map_err(engine_error)?;
-        Ok(PyBytes::new(py, &rows.iter().flat_map(|x| x.to_ne_bytes()).collect::<Vec<u8>>()))
+        Ok(PyBytes::new(
+            py,
+            &rows
+                .iter()
+                .flat_map(|x| x.to_ne_bytes())
+                .collect::<Vec<u8>>(),
+        ))
     }
 
     /// The ids of the cones car `i` has knocked down.

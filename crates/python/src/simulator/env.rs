@@ -276,7 +276,12 @@ impl Facts {
             max_actuator_force_n: max_force,
             envelope_nm,
             actuators: car.driveline.actuators.len(),
-            actuator_names: car.driveline.actuators.iter().map(|a| a.name.clone()).collect(),
+            actuator_names: car
+                .driveline
+                .actuators
+                .iter()
+                .map(|a| a.name.clone())
+                .collect(),
             // The lane change's outline for the cone test (sim's ManeuverTrace): the body shell
             // or the wheels, whichever reaches further.
             outline_m: [
@@ -343,7 +348,10 @@ impl EnvCore {
                 "driver path_follower needs a scene of maneuver kind DoubleLaneChange"
             ),
         }
-        anyhow::ensure!(ticks >= 1, "ticks = 0 (allowed: 1 or more physics ticks a step)");
+        anyhow::ensure!(
+            ticks >= 1,
+            "ticks = 0 (allowed: 1 or more physics ticks a step)"
+        );
         anyhow::ensure!(
             (0.0..=250.0).contains(&speed_kmh),
             "speed_kmh = {speed_kmh} (allowed: 0 to 250 km/h)"
@@ -388,10 +396,11 @@ impl EnvCore {
         }
     }
 
-    /// One control step: the cars with `begin[i] != 0` start an episode (their row is its
-    /// start, no tick of theirs counts), the others run the step's ticks with `driver_input[i]`
-    /// and their action (the [`Self::action_width`] numbers from `actions[i * width]`, each
-    /// clipped to -1..1); returns every car's row of [`FIELDS`].
+    /// One control step. `begin[i]` says what car `i` does: 0 runs the step's ticks with
+    /// `driver_input[i]` and its action (the [`Self::action_width`] numbers from
+    /// `actions[i * width]`, each clipped to -1..1); 1 starts an episode (its row is the
+    /// episode's start, no tick of its counts); 2 holds (in a call where no car steps: a
+    /// same-step autoreset's second call). Returns every car's row of [`FIELDS`].
     pub fn step(
         &mut self,
         cars: &mut dyn Cars,
@@ -411,6 +420,20 @@ impl EnvCore {
             w * n
         );
         let stepping: Vec<bool> = begin.iter().map(|&b| b == 0).collect();
+        if let Some(bad) = begin.iter().position(|&b| b > 2) {
+            anyhow::bail!(
+                "car {bad}: begin = {} (allowed: 0 step, 1 begin, 2 hold)",
+                begin[bad]
+            );
+        }
+        if stepping.iter().any(|&s| s)
+            && let Some(held) = begin.iter().position(|&b| b == 2)
+        {
+            anyhow::bail!(
+                "car {held} holds in a step other cars take (allowed: hold only in a call where \
+                 no car steps: the cars of one World tick together)"
+            );
+        }
         for i in (0..n).filter(|&i| stepping[i]) {
             anyhow::ensure!(
                 self.cars[i].in_episode,
@@ -431,8 +454,7 @@ impl EnvCore {
         if stepping.iter().any(|&s| s) {
             for i in 0..n {
                 let a = &actions[w * i..w * (i + 1)];
-                self.cars[i].moment_request_nm =
-                    if stepping[i] { self.moment_of(a) } else { 0.0 };
+                self.cars[i].moment_request_nm = if stepping[i] { self.moment_of(a) } else { 0.0 };
             }
             if self.driver == Driver::External {
                 // The steer holds through the step: one call of all its ticks, and the
@@ -440,8 +462,7 @@ impl EnvCore {
                 // tick by tick, to rounding).
                 for i in 0..n {
                     self.commands[i] = if stepping[i] {
-                        let mut c =
-                            self.drive_command(cars, i, cars.time_s(i), driver_input[i]);
+                        let mut c = self.drive_command(cars, i, cars.time_s(i), driver_input[i]);
                         c.actuators = self.actuators_of(i, &actions[w * i..w * (i + 1)]);
                         c
                     } else {
@@ -474,12 +495,12 @@ impl EnvCore {
                 }
             }
         }
-        if begin.iter().any(|&b| b != 0) {
+        if begin.contains(&1) {
             let launch = match self.launch.take() {
                 Some(l) => l,
                 None => self.run_launch(cars, begin)?,
             };
-            for i in (0..n).filter(|&i| !stepping[i]) {
+            for i in (0..n).filter(|&i| begin[i] == 1) {
                 cars.restore(i, &launch)?;
                 self.cars[i] = EnvCar {
                     in_episode: true,
@@ -501,7 +522,7 @@ impl EnvCore {
     fn run_launch(&mut self, cars: &mut dyn Cars, begin: &[u8]) -> anyhow::Result<CarSnapshot> {
         let n = cars.len();
         anyhow::ensure!(
-            begin.iter().all(|&b| b != 0) && (0..n).all(|i| cars.sample(i).is_none()),
+            begin.iter().all(|&b| b == 1) && (0..n).all(|i| cars.sample(i).is_none()),
             "the first episodes begin together, on fresh cars"
         );
         // Whole ticks to t >= 0: the first episode step starts in the measured part.
