@@ -146,6 +146,35 @@ def test_the_same_step_autoreset_is_the_single_envs_reset_in_the_step_that_ended
     assert resets >= 2 * n
 
 
+def test_the_sine_with_dwell_runs_the_regulations_series_at_increasing_amplitude():
+    env = gymnasium.make("tvdsim/SineDwell-v0", series="increasing")
+    task = env.unwrapped.task
+    a = task.amplitude_a_deg()
+    # A of the single-track model: a passenger car's 0.3 g at 80 km/h is 15-25 degrees
+    assert 15.0 < a < 25.0, a
+    seen = []
+    env.reset(seed=1)
+    for k in range(13):
+        seen.append(abs(task.signed_amplitude_deg[0]) / a)
+        env.reset()
+    assert np.allclose(seen, [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 1.5, 2.0])
+    env.reset(seed=1)  # a seeded reset starts the series over
+    assert abs(task.signed_amplitude_deg[0]) / a == pytest.approx(1.5)
+    with pytest.raises(ValueError, match="series=.*increasing"):
+        gymnasium.make("tvdsim/SineDwell-v0", series="up")
+
+
+def test_a_nan_action_is_a_value_error_naming_the_action():
+    env = gymnasium.make("tvdsim/YawTrack-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action\[0\] = NaN"):
+        env.step(np.array([np.nan], dtype=np.float32))
+    venv = gymnasium.make_vec("tvdsim/YawTrack-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    venv.reset(seed=0)
+    with pytest.raises(ValueError, match=r"car 1: action\[0\] = NaN"):
+        venv.step(np.array([[0.0], [np.nan]], dtype=np.float32))
+
+
 def test_options_are_checked_and_name_what_is_allowed():
     with pytest.raises(ValueError, match="driveline=.*Rav-TVD"):
         gymnasium.make("tvdsim/YawTrack-v0", driveline="LSD")

@@ -297,3 +297,10 @@ def test_the_docs_stepping_examples_run(k, monkeypatch):
     with contextlib.redirect_stdout(out):
         exec(compile(stepping_examples()[k], f"docs/python.md stepping example {k}", "exec"), {})
     assert out.getvalue()
+
+
+def test_a_batch_refuses_scenes_of_different_steps_and_a_simulator_a_scene_it_cannot_run():
+    with pytest.raises(ValueError, match="step_s"):
+        tvdsim.BatchSimulator([scene(), scene(step_s=0.0025)])
+    with pytest.raises(ValueError, match="one scene or more"):
+        tvdsim.BatchSimulator([])

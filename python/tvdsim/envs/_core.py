@@ -96,10 +96,10 @@ class Trace:
         x, y = self.xy[-1]
         course = info.get("course")
         if course is not None:
-            # The whole course in view from where the episode started, the car wherever it is.
-            x0 = min(course["entry_gate_x_m"] - 25.0, self.xy[0][0] - 5.0)
-            x1 = course["exit_gate_x_m"] + 25.0
-            view = draw.View(width_px, height_px, (0.5 * (x0 + x1), 2.0), width_px / (x1 - x0))
+            # The course around the car, a little ahead of it (60 m of it across the frame).
+            lanes = course["lanes"]
+            mid_y = 0.5 * (min(l[2] for l in lanes) + max(l[3] for l in lanes))
+            view = draw.View(width_px, height_px, (x + 10.0, mid_y), 8.0)
         else:
             view = draw.View(width_px, height_px, (x, y), 6.0)
         img = view.blank()
@@ -107,7 +107,8 @@ class Trace:
             draw.polyline(img, view, np.asarray(info["path"]), draw.PATH, 1)
             down = set(self.cones_down)
             for k, cone in enumerate(course["cones"]):
-                draw.disc(img, view, cone, course["cone_radius_m"], draw.CONE_DOWN if k in down else draw.CONE)
+                colour = draw.CONE_DOWN if k in down else draw.CONE
+                draw.disc(img, view, cone, course["cone_radius_m"], colour, 2.5)
         pad = getattr(task, "pad_half_width_m", None)
         if pad is not None:
             for edge in (pad, -pad):

@@ -340,8 +340,10 @@ class SineDwell(Task):
     From ``speed_kmh`` (80, the regulation's) the engine's maneuver steers the regulation's
     0.7 Hz sine with a 500 ms dwell at its second peak, first left or right (drawn), the
     throttle released at the beginning of steer (0.5 s into the episode). The amplitude is one of
-    the regulation's series at increasing amplitude, 1.5 A to 6.5 A in steps of 0.5 A (at most
-    270 degrees), drawn each episode (or given: ``reset(options={"amplitude_a": 5.0})``), where A,
+    the regulation's series, 1.5 A to 6.5 A in steps of 0.5 A (at most 270 degrees): drawn each
+    episode (``series="random"``, the default), or one after the other at increasing amplitude as
+    the regulation runs them (``series="increasing"``: 1.5 A, 2 A, ..., 6.5 A, then again; a
+    seeded reset starts the series over), or given (``reset(options={"amplitude_a": 5.0})``); A,
     the steering-wheel angle of a steady 0.3 g, is the car's single-track model's (the engine's
     slowly increasing steer would measure it with a run; the model gives it without one). The
     agent's torque vectoring should keep the yaw rate on the reference and the car from spinning.
@@ -361,8 +363,11 @@ class SineDwell(Task):
     FREQUENCY_HZ = 0.7
     DWELL_S = 0.5
 
-    def __init__(self, pad_half_width_m=10.0, settle_s=0.25, speed_kmh=80.0, **kw):
+    def __init__(self, pad_half_width_m=10.0, settle_s=0.25, speed_kmh=80.0, series="random", **kw):
         super().__init__(speed_kmh=speed_kmh, **kw)
+        if series not in ("random", "increasing"):
+            raise ValueError(f"series={series!r} is not an amplitude series (allowed: random, increasing)")
+        self.series = series
         self.pad_half_width_m = opt.number("pad_half_width_m", pad_half_width_m, 1.0, 1000.0, "m")
         self.settle_s = opt.number("settle_s", settle_s, 0.0, 10.0, "s")
         self.cos_s = self.START_S + 1.0 / self.FREQUENCY_HZ + self.DWELL_S
@@ -393,11 +398,21 @@ class SineDwell(Task):
     def allocate(self, n):
         super().allocate(n)
         self.signed_amplitude_deg = np.zeros(n)
+        #: Each car's place in the increasing series (the next episode's amplitude).
+        self.in_series = [0] * n
+        self.series_rng = [None] * n
 
     def begin(self, i, rng, options):
         super().begin(i, rng, options)
+        if rng is not self.series_rng[i]:
+            # a seeded reset gives the car a new generator: the series starts over
+            self.series_rng[i] = rng
+            self.in_series[i] = 0
         a = (options or {}).get("amplitude_a")
-        if a is None:
+        if a is None and self.series == "increasing":
+            a = self.SERIES_A[self.in_series[i] % len(self.SERIES_A)]
+            self.in_series[i] += 1
+        elif a is None:
             a = self.SERIES_A[int(rng.integers(len(self.SERIES_A)))]
         a = opt.number("amplitude_a", a, 0.1, 20.0, "multiples of A")
         direction = 1.0 if rng.random() < 0.5 else -1.0

@@ -9,10 +9,10 @@
 //!   holding the environment's speed), `sine_with_dwell` (the scene's FMVSS 126 pattern at the
 //!   amplitude the environment gives, the throttle released at its beginning of steer) and
 //!   `path_follower` (the scene's ISO 3888-2 course followed by the engine's pure-pursuit driver,
-//!   the throttle released at the entry gate). The last two are the engine's maneuver kinds'
-//!   commands as `sim`'s timeline writes them (same functions, same inputs: the previous tick's
-//!   sample and the run's maneuver trace), with the environment's actuators in place of the
-//!   scene's schedules.
+//!   the throttle released at the entry gate). From t = 0 the last two are the engine's
+//!   maneuver kinds' commands as `sim`'s timeline writes them (same functions, same inputs: the
+//!   previous tick's sample and the run's maneuver trace), with the environment's actuators in
+//!   place of the scene's schedules; the launch before it is the environment's (below).
 //! - Actions, each in -1..1: `yaw_moment` (one number: the fraction of the driveline's yaw-moment
 //!   envelope in that direction, through the engine's allocator) or `actuators` (one number per
 //!   actuator: `max(a, 0)` times the scene's `control.max_actuator_force_n`). SA and OD have no
@@ -21,7 +21,9 @@
 //!   steer, [`first_order_step`] with the scene's `control.reference_time_constant_s`, the target
 //!   understeer gradient of [`YawController::target_gradient_rad_per_mps2`], the grip bound
 //!   [`grip_bound_radps`] with the tire's nominal friction times the mean friction scale under the
-//!   wheels in contact), updated after every tick from its sample.
+//!   wheels in contact), updated after every tick from its sample (for the external driver's
+//!   steer, held through a step, once a step with the lag over the whole step: the same for a
+//!   held input, to rounding).
 //! - Episodes: the first episode runs the launch (from rest to the entry speed at the launch
 //!   acceleration, the maneuver kinds' ramp: their 1.5 m/s^2 unless the environment asks for
 //!   less on a slippery road, then held to t = 0) and keeps the car's state at t = 0
