@@ -150,11 +150,13 @@ def test_the_sine_with_dwell_runs_the_regulations_series_at_increasing_amplitude
     env = gymnasium.make("tvdsim/SineDwell-v0", series="increasing")
     task = env.unwrapped.task
     a = task.amplitude_a_deg()
-    # A of the single-track model: a passenger car's 0.3 g at 80 km/h is 15-25 degrees
-    assert 15.0 < a < 25.0, a
+    # A of the single-track model: 15.1 degrees, below the 18.7 the engine's slowly increasing
+    # steer measures for this car (scenes/maneuvers/slowly_increasing_steer.ron): the linear
+    # model has none of the load transfer that makes the car understeer more at 0.3 g
+    assert 14.0 < a < 18.7, a
     seen = []
     env.reset(seed=1)
-    for k in range(13):
+    for _ in range(13):
         seen.append(abs(task.signed_amplitude_deg[0]) / a)
         env.reset()
     assert np.allclose(seen, [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 1.5, 2.0])

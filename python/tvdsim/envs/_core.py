@@ -43,13 +43,12 @@ class Stepper:
         self.task = task
         self.n = n
         self.sim = build_simulator(task, n, batch)
-        self.width = len(task.car_info["fields"])
+        self.row_width = len(task.car_info["fields"])
 
     def call(self, actions: np.ndarray, begin: np.ndarray) -> np.ndarray:
         """`actions`: (N, width) float64, clipped; `begin`: (N,) uint8."""
         raw = self.sim.env_step(self.task.driver_input().tobytes(), actions.tobytes(), begin.tobytes())
-        return np.frombuffer(raw, dtype=np.float64).reshape(self.n, self.width)
-
+        return np.frombuffer(raw, dtype=np.float64).reshape(self.n, self.row_width)
 
     def call_one(self, action: list, begin: bool) -> list:
         """The single car's step (`action`: floats, clipped): its row, as floats."""

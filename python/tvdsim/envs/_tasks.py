@@ -191,9 +191,6 @@ class Task:
 
     # -- what the agent sees and earns ----------------------------------------------------------
 
-    def task_obs(self, f: np.ndarray, out: np.ndarray) -> None:
-        """Writes the task's own observation entries into `out` (N, k)."""
-
     def observe(self, f: np.ndarray) -> np.ndarray:
         """The observations of every car's row `f` (N, fields), float32 (the vector path)."""
         o = self.obs
@@ -345,7 +342,9 @@ class SineDwell(Task):
     the regulation runs them (``series="increasing"``: 1.5 A, 2 A, ..., 6.5 A, then again; a
     seeded reset starts the series over), or given (``reset(options={"amplitude_a": 5.0})``); A,
     the steering-wheel angle of a steady 0.3 g, is the car's single-track model's (the engine's
-    slowly increasing steer would measure it with a run; the model gives it without one). The
+    slowly increasing steer would measure it with a run; the model gives it without one: 15.1
+    degrees for the default car at 80 km/h, where the run measures 18.7, the load transfer the
+    linear model lacks). The
     agent's torque vectoring should keep the yaw rate on the reference and the car from spinning.
 
     Observation: the common entries, then the scene time (s). Reward per step: YawTrack's

@@ -26,8 +26,8 @@
 //!   held input, to rounding).
 //! - Episodes: the first episode runs the launch (from rest to the entry speed at the launch
 //!   acceleration, the maneuver kinds' ramp: their 1.5 m/s^2 unless the environment asks for
-//!   less on a slippery road, then held to t = 0) and keeps the car's state at t = 0
-//!   ([`CarSnapshot`]); every episode starts from that state. Through the launch the path
+//!   less on a slippery road, then held to t = 0), once, on a car of its own, and keeps the car's
+//!   state at t = 0 ([`CarSnapshot`]); every episode of every car starts from that state. Through the launch the path
 //!   follower follows its course; the other drivers hold the start line (y = 0) with the same
 //!   pure-pursuit driver, so that a split-mu launch does not turn the car before its episode.
 
@@ -500,7 +500,7 @@ impl EnvCore {
         if begin.contains(&1) {
             let launch = match self.launch.take() {
                 Some(l) => l,
-                None => self.run_launch(cars, begin)?,
+                None => self.run_launch(cars)?,
             };
             for i in (0..n).filter(|&i| begin[i] == 1) {
                 cars.restore(i, &launch)?;
@@ -519,24 +519,19 @@ impl EnvCore {
         Ok(out)
     }
 
-    /// Runs the scene's launch on every car (all of them fresh: the first episodes), steered by
-    /// the driver, the actuators open, and keeps the first car's state at t = 0.
-    fn run_launch(&mut self, cars: &mut dyn Cars, begin: &[u8]) -> anyhow::Result<CarSnapshot> {
-        let n = cars.len();
-        anyhow::ensure!(
-            begin.iter().all(|&b| b == 1) && (0..n).all(|i| cars.sample(i).is_none()),
-            "the first episodes begin together, on fresh cars"
-        );
+    /// Runs the launch of the cars' scene on a car of its own (a [`Stepper`] of car 0's scene:
+    /// one car, whatever the batch's size), steered by the driver, the actuators open, and keeps
+    /// its state at t = 0.
+    fn run_launch(&self, cars: &dyn Cars) -> anyhow::Result<CarSnapshot> {
+        let mut car = Stepper::new(cars.scene(0))?;
         // Whole ticks to t >= 0: the first episode step starts in the measured part.
-        let launch_ticks = (cars.scene(0).maneuver.launch_s / self.facts.dt_s - 1e-9).ceil() as u64;
+        let launch_ticks = (car.scene().maneuver.launch_s / self.facts.dt_s - 1e-9).ceil() as u64;
+        let mut command = [StepCommand::default()];
         for _ in 0..launch_ticks {
-            for i in 0..n {
-                let t = cars.time_s(i);
-                self.commands[i] = self.drive_command(cars, i, t, 0.0);
-            }
-            cars.tick(&self.commands, 1)?;
+            command[0] = self.drive_command(&car, 0, Cars::time_s(&car, 0), 0.0);
+            Cars::tick(&mut car, &command, 1)?;
         }
-        cars.snapshot(0)
+        Cars::snapshot(&car, 0)
     }
 
     /// The driver's steer and drive for car `i`'s tick at scene time `t_s`, as the maneuver
