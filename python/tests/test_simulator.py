@@ -225,7 +225,7 @@ def test_each_batch_car_is_its_simulator_bit_for_bit():
 
 
 def test_a_long_step_releases_the_gil():
-    sim = tvdsim.Simulator(scene(duration_s=60.0))
+    sim = tvdsim.Simulator(scene(duration_s=300.0))
     counts = []
     stop = threading.Event()
 
@@ -240,14 +240,14 @@ def test_a_long_step_releases_the_gil():
     t.start()
     try:
         start = time.perf_counter()
-        sim.step({"target_speed_kmh": 60.0}, ticks=6000)
+        sim.step({"target_speed_kmh": 60.0}, ticks=30_000)  # a few tenths of a second
         end = time.perf_counter()
     finally:
         stop.set()
         t.join()
     during = [c for c in counts if start < c < end]
     # The other thread counted on through the step (with the GIL held it could not have).
-    assert end - start > 0.05
+    assert sim.tick == 30_000
     assert len(during) > 10, (len(during), end - start)
 
 
