@@ -13,10 +13,12 @@ See docs/python.md in the repository for every function with an example.
 """
 
 from ._native import (
+    BatchSimulator,
     ParameterError,
     RunError,
     Scene,
     SceneError,
+    Simulator,
     __version__,
     load_scene,
 )
@@ -24,11 +26,13 @@ from ._api import paper, run, studies, sweep
 from ._results import RunResult, SweepResult
 
 __all__ = [
+    "BatchSimulator",
     "ParameterError",
     "RunError",
     "RunResult",
     "Scene",
     "SceneError",
+    "Simulator",
     "SweepResult",
     "__version__",
     "load_scene",
@@ -37,3 +41,8 @@ __all__ = [
     "studies",
     "sweep",
 ]
+
+# The Gymnasium environments (tvdsim/YawTrack-v0, ...), registered when Gymnasium is installed.
+from . import envs as _envs  # noqa: E402
+
+_envs.register()

@@ -7,6 +7,8 @@
 //! - [`run`]: `run(scene)` and its `RunOutput` (summary, telemetry columns, the CSV);
 //! - [`sweep`]: a plan file or plan text on all cores, its results table;
 //! - [`paper`]: the paper's studies, as `tvdsim paper --json` prints them;
+//! - [`simulator`]: `Simulator` and `BatchSimulator`, cars stepped from Python (and the
+//!   Gymnasium environments' fast path);
 //! - [`errors`]: the exceptions (`SceneError`, `ParameterError`, `RunError`) and the mapping of
 //!   the engine's errors onto them;
 //! - [`interrupt`]: long calls run off the interpreter's thread with the GIL released, and answer
@@ -23,6 +25,7 @@ pub mod interrupt;
 pub mod paper;
 pub mod run;
 pub mod scene;
+pub mod simulator;
 pub mod sweep;
 
 use pyo3::prelude::*;
@@ -43,6 +46,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_text, m)?)?;
     m.add_function(wrap_pyfunction!(paper::paper, m)?)?;
     m.add_function(wrap_pyfunction!(paper::study_names, m)?)?;
+    simulator::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

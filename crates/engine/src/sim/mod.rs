@@ -14,12 +14,13 @@
 //! command, surface and run (settings, clock, status, telemetry) on its entity in place of the
 //! single-car app's resources, and the same per-run functions.
 //!
-//! An [`Interrupt`] requested from outside (the Python package's Ctrl-C) ends the headless and
-//! batch runs started under it at their next update.
-//!
 //! [`Stepper`] drives one car from outside, tick by tick, with the commands a caller gives (a
 //! Python controller, a Gymnasium environment); [`BatchStepper`] many, in one app on the batch's
-//! sets. Both give what a headless run with the same commands gives, bit for bit.
+//! sets. Both give what a headless run with the same commands gives, bit for bit; a
+//! [`CarSnapshot`] of either's car is put back into either, for runs that go on from one state.
+//!
+//! An [`Interrupt`] requested from outside (the Python package's Ctrl-C) ends the headless and
+//! batch runs started under it at their next update.
 //!
 //! In `PreUpdate`, `Restart` starts runs and the hook `RunStarted` follows it (a recorder opens a
 //! segment on the [`RunStarted`] message). Features outside sim join the hooks from their own
@@ -35,6 +36,7 @@ mod plugin;
 mod restart;
 mod runner;
 mod settings;
+mod snapshot;
 mod source;
 mod stepper;
 mod stop;
@@ -49,6 +51,7 @@ pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
 pub use runner::{FinishedRun, build_car, headless_app, run_to_end};
 pub use settings::{SimClock, SimSettings, StopAtTick};
+pub use snapshot::CarSnapshot;
 pub use source::{CommandSource, maneuver_command};
 pub use stepper::{
     Actuators, CommandError, Drive, StepCommand, StepError, StepOutcome, Stepper,

@@ -13,6 +13,7 @@ mod interrupt;
 mod layers;
 mod maneuver_kinds;
 mod scene_docs;
+mod snapshot;
 mod stepper;
 mod surface;
 mod sweep_plan;
