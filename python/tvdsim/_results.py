@@ -20,6 +20,15 @@ PANDAS_MISSING = (
 )
 
 
+def _text_or_file(text: str, path: Union[str, "os.PathLike[str]", None]) -> Optional[str]:
+    """`text` itself, or None once it is written to `path` (UTF-8, the newlines as they are)."""
+    if path is None:
+        return text
+    with open(path, "w", encoding="utf-8", newline="") as f:
+        f.write(text)
+    return None
+
+
 def _pandas() -> Any:
     try:
         import pandas
@@ -72,12 +81,7 @@ class RunResult:
     def to_csv(self, path: Union[str, "os.PathLike[str]", None] = None) -> Optional[str]:
         """The telemetry as the CSV text ``tvdsim run`` writes (the same bytes); written to
         ``path`` when one is given."""
-        text = self._output.csv()
-        if path is None:
-            return text
-        with open(path, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-        return None
+        return _text_or_file(self._output.csv(), path)
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The telemetry as a pandas DataFrame, a column per CSV column (needs pandas)."""
@@ -129,12 +133,7 @@ class SweepResult:
     def to_csv(self, path: Union[str, "os.PathLike[str]", None] = None) -> Optional[str]:
         """The table as the ``results.csv`` text ``tvdsim sweep`` writes (the same bytes);
         written to ``path`` when one is given."""
-        text = self._output.csv()
-        if path is None:
-            return text
-        with open(path, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-        return None
+        return _text_or_file(self._output.csv(), path)
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The table as a pandas DataFrame, one row per point (needs pandas)."""

@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 
 use serde_json::Value;
 
-use crate::common::tvdsim;
+use crate::common::{python_that_imports, tvdsim};
 
 /// A short run that uses every part of the file: a launch before t = 0, a steer step, and the
 /// brake B1 on from 0.3 s (the actuator slips, so its state and slip power change).
@@ -33,31 +33,13 @@ const CSV_ROUNDING: f64 = 5e-7;
 /// `t_s` is printed with 4 decimals: 5e-5 s, i.e. 50 000 ns.
 const CSV_TIME_ROUNDING_NS: f64 = 5e4;
 
-/// The interpreter with `mcap` and `mcap_protobuf`, or `None` (and why) when there is none.
+/// The interpreter with `mcap` and `mcap_protobuf`, or `None` when there is none.
 fn reader_python() -> Option<PathBuf> {
-    let required = std::env::var("TVDSIM_REQUIRE_MCAP_READER").is_ok_and(|v| v == "1");
-    let python = std::env::var_os("TVDSIM_PYTHON").map(PathBuf::from);
-    let why = match &python {
-        None => "TVDSIM_PYTHON is not set".to_string(),
-        Some(p) => match Command::new(p)
-            .args(["-c", "import mcap.reader, mcap_protobuf.decoder"])
-            .output()
-        {
-            Ok(o) if o.status.success() => return Some(p.clone()),
-            Ok(o) => format!(
-                "{} cannot import the reader: {}",
-                p.display(),
-                String::from_utf8_lossy(&o.stderr)
-            ),
-            Err(e) => format!("{}: {e}", p.display()),
-        },
-    };
-    assert!(
-        !required,
-        "TVDSIM_REQUIRE_MCAP_READER=1 but no MCAP reader: {why}"
-    );
-    eprintln!("skipped: no MCAP reader ({why}); .ci/run makes one");
-    None
+    python_that_imports(
+        "mcap.reader, mcap_protobuf.decoder",
+        "TVDSIM_REQUIRE_MCAP_READER",
+        "MCAP reader",
+    )
 }
 
 /// The run's CSV as column name -> values (the `*_state` columns kept as text).

@@ -7,31 +7,15 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-/// The interpreter that imports the `tvdsim` package and pytest, or `None` (and why).
+use crate::common::python_that_imports;
+
+/// The interpreter that imports the `tvdsim` package and pytest, or `None`.
 fn package_python() -> Option<PathBuf> {
-    let required = std::env::var("TVDSIM_REQUIRE_PYTHON_PACKAGE").is_ok_and(|v| v == "1");
-    let python = std::env::var_os("TVDSIM_PYTHON").map(PathBuf::from);
-    let why = match &python {
-        None => "TVDSIM_PYTHON is not set".to_string(),
-        Some(p) => match Command::new(p)
-            .args(["-c", "import tvdsim, pytest"])
-            .output()
-        {
-            Ok(o) if o.status.success() => return Some(p.clone()),
-            Ok(o) => format!(
-                "{} cannot import tvdsim and pytest: {}",
-                p.display(),
-                String::from_utf8_lossy(&o.stderr)
-            ),
-            Err(e) => format!("{}: {e}", p.display()),
-        },
-    };
-    assert!(
-        !required,
-        "TVDSIM_REQUIRE_PYTHON_PACKAGE=1 but no Python package: {why}"
-    );
-    eprintln!("skipped: the Python package is not installed ({why}); `pip install ./python`");
-    None
+    python_that_imports(
+        "tvdsim, pytest",
+        "TVDSIM_REQUIRE_PYTHON_PACKAGE",
+        "Python package (`pip install ./python`)",
+    )
 }
 
 #[test]
@@ -42,7 +26,14 @@ fn the_python_package_passes_its_own_tests() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = Command::new(&python)
         .current_dir(root)
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "python/tests"])
+        .args([
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "python/tests",
+        ])
         .env("TVDSIM_BIN", env!("CARGO_BIN_EXE_tvdsim"))
         .env("TVDSIM_REQUIRE_BIN", "1")
         .output()
@@ -56,8 +47,5 @@ fn the_python_package_passes_its_own_tests() {
         out.status,
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(
-        stdout.contains(" passed"),
-        "pytest ran no test:\n{stdout}"
-    );
+    assert!(stdout.contains(" passed"), "pytest ran no test:\n{stdout}");
 }

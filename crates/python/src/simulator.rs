@@ -208,6 +208,30 @@ fn env_configure_core(
     EnvCore::new(d, a, speed_kmh, ticks, launch_accel_mps2, scene, car, n).map_err(engine_error)
 }
 
+/// One control step of the environments' fast path for a single car or a batch, the GIL released
+/// meanwhile: the bytes of the drivers' inputs (float64), the actions (float64) and the episode
+/// starts (uint8) in, the rows' float64 bytes out.
+fn env_step_bytes<'py, C: Cars + Send>(
+    py: Python<'py>,
+    core: &mut EnvCore,
+    cars: &mut C,
+    driver: &[u8],
+    actions: &[u8],
+    begin: &[u8],
+) -> PyResult<Bound<'py, PyBytes>> {
+    let driver = f64s(driver, "driver")?;
+    let actions = f64s(actions, "actions")?;
+    let rows = py.detach(|| core.step(cars, &driver, &actions, begin));
+    let rows = rows.map_err(engine_error)?;
+    Ok(PyBytes::new(
+        py,
+        &rows
+            .iter()
+            .flat_map(|x| x.to_ne_bytes())
+            .collect::<Vec<u8>>(),
+    ))
+}
+
 fn env_info_dict<'py>(
     py: Python<'py>,
     core: &EnvCore,
@@ -484,18 +508,8 @@ impl PySimulator {
         actions: &[u8],
         begin: &[u8],
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let driver = f64s(driver, "driver")?;
-        let actions = f64s(actions, "actions")?;
         let core = self.env.as_mut().ok_or_else(not_configured)?;
-        let stepper = &mut self.stepper;
-        let row = py.detach(|| core.step(stepper, &driver, &actions, begin));
-        let row = row.map_err(engine_error)?;
-        Ok(PyBytes::new(
-            py,
-            &row.iter()
-                .flat_map(|x| x.to_ne_bytes())
-                .collect::<Vec<u8>>(),
-        ))
+        env_step_bytes(py, core, &mut self.stepper, driver, actions, begin)
     }
 
     /// `env_step` with numbers: the driver's input, the action's numbers, whether the car begins
@@ -714,19 +728,8 @@ impl PyBatchSimulator {
         actions: &[u8],
         begin: &[u8],
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let driver = f64s(driver, "driver")?;
-        let actions = f64s(actions, "actions")?;
         let core = self.env.as_mut().ok_or_else(not_configured)?;
-        let batch = &mut self.batch;
-        let rows = py.detach(|| core.step(batch, &driver, &actions, begin));
-        let rows = rows.map_err(engine_error)?;
-        Ok(PyBytes::new(
-            py,
-            &rows
-                .iter()
-                .flat_map(|x| x.to_ne_bytes())
-                .collect::<Vec<u8>>(),
-        ))
+        env_step_bytes(py, core, &mut self.batch, driver, actions, begin)
     }
 
     /// The ids of the cones car `i` has knocked down.

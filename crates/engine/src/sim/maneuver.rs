@@ -167,13 +167,9 @@ pub(super) fn kind_command(
             min_look_ahead_m,
             wheelbase_m: v.wheelbase_m,
         };
-        // Pure pursuit steers the rear axle's centre: b = wheelbase - a behind the CG.
-        let h = s.heading_deg.to_radians();
+        // The rear axle is b = wheelbase - a behind the CG.
         let b = v.wheelbase_m - v.cg_to_front_axle_m;
-        let rear = [s.x_m - b * h.cos(), s.y_m - b * h.sin()];
-        driver
-            .steer_rad(path, rear, h, s.speed_kmh / 3.6)
-            .to_degrees()
+        driver.steer_deg_from_cg(path, [s.x_m, s.y_m], s.heading_deg, b, s.speed_kmh)
     };
     let launching = |entry_kmh: f64| {
         if t_s < 0.0 {

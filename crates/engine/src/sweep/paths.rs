@@ -359,6 +359,20 @@ pub(super) enum SceneProblem {
     },
 }
 
+impl SceneProblem {
+    /// (field, message, allowed): the field and what is allowed are empty for a type error.
+    pub(super) fn into_parts(self) -> (String, String, String) {
+        match self {
+            SceneProblem::Type(m) => (String::new(), m, String::new()),
+            SceneProblem::Range {
+                field,
+                message,
+                allowed,
+            } => (field, message, allowed),
+        }
+    }
+}
+
 fn write_kind_first(v: &Value, out: &mut String) {
     match v {
         Value::Object(map) => {

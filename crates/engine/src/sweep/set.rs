@@ -4,7 +4,7 @@
 
 use serde_json::Value;
 
-use super::paths::{self, SceneProblem};
+use super::paths;
 use super::point::ParameterValue;
 use crate::scene::Scene;
 
@@ -73,14 +73,7 @@ pub fn set_parameters(
         })?;
     }
     let out = paths::to_valid_scene(&tree).map_err(|problem| {
-        let (field, message, allowed) = match problem {
-            SceneProblem::Type(m) => (String::new(), m, String::new()),
-            SceneProblem::Range {
-                field,
-                message,
-                allowed,
-            } => (field, message, allowed),
-        };
+        let (field, message, allowed) = problem.into_parts();
         // The parameter the field is about: the same field, or one containing it or within it.
         let path = resolved
             .iter()

@@ -614,13 +614,13 @@ impl EnvCore {
             min_look_ahead_m,
             wheelbase_m: self.facts.wheelbase_m,
         };
-        // Pure pursuit steers the rear axle's centre.
-        let h = s.heading_deg.to_radians();
-        let b = self.facts.cg_to_rear_m;
-        let rear = [s.x_m - b * h.cos(), s.y_m - b * h.sin()];
-        driver
-            .steer_rad(path, rear, h, s.speed_kmh / 3.6)
-            .to_degrees()
+        driver.steer_deg_from_cg(
+            path,
+            [s.x_m, s.y_m],
+            s.heading_deg,
+            self.facts.cg_to_rear_m,
+            s.speed_kmh,
+        )
     }
 
     /// The yaw moment an action asks for (N m): the fraction of the envelope that way (0 for

@@ -145,14 +145,7 @@ impl SweepPlan {
         index: usize,
         problem: SceneProblem,
     ) -> PlanError {
-        let (field, message, allowed) = match problem {
-            SceneProblem::Type(m) => (String::new(), m, String::new()),
-            SceneProblem::Range {
-                field,
-                message,
-                allowed,
-            } => (field, message, allowed),
-        };
+        let (field, message, allowed) = problem.into_parts();
         // The parameter the field is about: the same field, or one containing it or within it.
         let (j, v) = a
             .iter()

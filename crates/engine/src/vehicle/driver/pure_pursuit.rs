@@ -67,4 +67,24 @@ impl PurePursuit {
     ) -> f64 {
         (self.wheelbase_m * self.curvature(path, rear_axle_m, heading_rad, speed_mps)).atan()
     }
+
+    /// The road-wheel steer angle (degrees, positive left) for a car whose centre of gravity is
+    /// at `cg_m` (ISO x, y), heading `heading_deg`, at `speed_kmh`: pure pursuit steers the rear
+    /// axle's centre, `cg_to_rear_m` behind the CG. The maneuver timeline's drivers and the
+    /// Python environments' drivers both steer through this one function.
+    pub fn steer_deg_from_cg(
+        &self,
+        path: &TargetPath,
+        cg_m: [f64; 2],
+        heading_deg: f64,
+        cg_to_rear_m: f64,
+        speed_kmh: f64,
+    ) -> f64 {
+        let h = heading_deg.to_radians();
+        let rear = [
+            cg_m[0] - cg_to_rear_m * h.cos(),
+            cg_m[1] - cg_to_rear_m * h.sin(),
+        ];
+        self.steer_rad(path, rear, h, speed_kmh / 3.6).to_degrees()
+    }
 }
