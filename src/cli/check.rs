@@ -40,13 +40,17 @@ pub(super) fn run(args: &CheckArgs) -> Result<(), Exit> {
             }
             Err(e) => {
                 all_ok = false;
-                println!("ERROR {}: {e:#}", path.display());
+                println!(
+                    "ERROR {}: {}",
+                    path.display(),
+                    crate::files::error_chain(&*e)
+                );
                 cases.push(SuiteCase {
                     scene: path.display().to_string(),
                     file: path.display().to_string(),
                     results: vec![],
                     time_s: 0.0,
-                    error: Some(format!("{e:#}")),
+                    error: Some(crate::files::error_chain(&*e)),
                 });
             }
         }

@@ -64,7 +64,7 @@ impl Exit {
 
 impl From<anyhow::Error> for Exit {
     fn from(e: anyhow::Error) -> Self {
-        Exit::Failure(format!("{e:#}"))
+        Exit::Failure(crate::files::error_chain(&*e))
     }
 }
 

@@ -31,7 +31,11 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Exit> {
         let r = match r {
             Ok(r) => r,
             Err(e) => {
-                eprintln!("error: {}: {e:#}", path.display());
+                eprintln!(
+                    "error: {}: {}",
+                    path.display(),
+                    crate::files::error_chain(&*e)
+                );
                 failed = Some(Exit::Failure(format!("{} could not run", path.display())));
                 continue;
             }

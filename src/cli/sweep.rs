@@ -63,7 +63,7 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
         )));
     }
     dir.write_plan(&record)
-        .map_err(|e| Exit::Usage(format!("{e:#}")))?;
+        .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
     let bar = progress_bar(args.json);
     let (shard_run, new_rows) = run_shard(&points, shard, &dir, args.resume, |done, total| {
         bar.set_length(total as u64);
@@ -151,10 +151,12 @@ fn merge(args: &SweepMergeArgs) -> Result<(), Exit> {
     let dirs: Vec<SweepDir> = args.dirs.iter().map(SweepDir::new).collect();
     let plan = dirs[0]
         .read_plan()
-        .map_err(|e| Exit::Usage(format!("{e:#}")))?;
+        .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
     let mut rows = Vec::new();
     for d in &dirs {
-        let p = d.read_plan().map_err(|e| Exit::Usage(format!("{e:#}")))?;
+        let p = d
+            .read_plan()
+            .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
         if p.points != plan.points || p.parameters != plan.parameters {
             return Err(Exit::Usage(format!(
                 "{} holds another plan's sweep than {}",
@@ -167,7 +169,7 @@ fn merge(args: &SweepMergeArgs) -> Result<(), Exit> {
     let out = SweepDir::new(args.out.clone().unwrap_or_else(|| args.dirs[0].clone()));
     if out.path != dirs[0].path {
         out.write_plan(&plan)
-            .map_err(|e| Exit::Usage(format!("{e:#}")))?;
+            .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
     }
     let file = write_results(&out, &plan, &rows)?;
     eprintln!("wrote {} ({} points)", file.display(), plan.points.len());
@@ -179,7 +181,7 @@ fn plot(args: &SweepPlotArgs) -> Result<(), Exit> {
     // The reader's own messages do not always name the file (a CSV error gives only the record).
     let mut table = crate::sweep::read_results(&file).map_err(|e| {
         let shown = file.display().to_string();
-        let message = format!("{e:#}");
+        let message = crate::files::error_chain(&*e);
         Exit::Usage(if message.contains(&shown) {
             message
         } else {
@@ -192,13 +194,17 @@ fn plot(args: &SweepPlotArgs) -> Result<(), Exit> {
                 "--only {f:?}: allowed COLUMN=VALUE, e.g. scene=NAME"
             ))
         })?;
-        table = table
-            .filtered(column, value)
-            .map_err(|e| Exit::Usage(format!("{}: {e:#}", file.display())))?;
+        table = table.filtered(column, value).map_err(|e| {
+            Exit::Usage(format!(
+                "{}: {}",
+                file.display(),
+                crate::files::error_chain(&*e)
+            ))
+        })?;
     }
     let plan = SweepDir::new(&args.dir)
         .read_plan()
-        .map_err(|e| Exit::Usage(format!("{e:#}")))?;
+        .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
     let out = args.out.clone().unwrap_or_else(|| {
         let name = match &args.y {
             Some(y) => format!("{}-over-{}-{}", args.value, args.x, y),
@@ -212,8 +218,13 @@ fn plot(args: &SweepPlotArgs) -> Result<(), Exit> {
         y: args.y.as_deref(),
         value: &args.value,
     };
-    crate::sweep::plot_results(&table, &plan.parameters, &axes, &out)
-        .map_err(|e| Exit::Usage(format!("{}: {e:#}", file.display())))?;
+    crate::sweep::plot_results(&table, &plan.parameters, &axes, &out).map_err(|e| {
+        Exit::Usage(format!(
+            "{}: {}",
+            file.display(),
+            crate::files::error_chain(&*e)
+        ))
+    })?;
     eprintln!("wrote {}", out.display());
     Ok(())
 }

@@ -197,7 +197,13 @@ fn write_png(path: &Path, name: &str, t: &TireCurves) -> Result<(), Exit> {
     if drawn.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    drawn.map_err(|e| Exit::Failure(format!("{}: {e:#}", path.display())))
+    drawn.map_err(|e| {
+        Exit::Failure(format!(
+            "{}: {}",
+            path.display(),
+            crate::files::error_chain(&*e)
+        ))
+    })
 }
 
 /// Runs `tvdsim tire`.

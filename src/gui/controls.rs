@@ -63,7 +63,7 @@ fn apply(editor: &mut Editor, restarts: &mut MessageWriter<Restart>, cause: RunC
             restarts.write(Restart::new(editor.scene.clone(), car, cause));
             editor.message = format!("restarted: {}", editor.scene.name);
         }
-        Err(e) => editor.message = format!("{e:#}"),
+        Err(e) => editor.message = crate::files::error_chain(&*e),
     }
 }
 

@@ -1,7 +1,7 @@
 //! One exit code for bad input, 2, wherever it comes from: every command that reads a file, run
 //! as a user would (the real binary) on a missing, folder, empty, binary, wrong-format and
 //! oversized file, and on a scene whose tire file is missing, a folder or not a .tir. Each must
-//! exit 2 and name the file it could not use.
+//! exit 2, name the file it could not use and say each cause once.
 
 use std::path::{Path, PathBuf};
 
@@ -66,6 +66,20 @@ fn assert_bad_input(args: &[&str], dir: &Path, name: &str) {
         args.join(" ")
     );
     assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+    assert_says_each_cause_once(&stderr);
+}
+
+/// No part of the message between `": "`s comes twice: an error that shows its cause and also
+/// returns it as its source once printed `t.tir: cannot read the file: No such file or directory
+/// (os error 2): No such file or directory (os error 2)`.
+fn assert_says_each_cause_once(message: &str) {
+    let segments: Vec<&str> = message.trim_end().split(": ").collect();
+    for (i, s) in segments.iter().enumerate() {
+        assert!(
+            !segments[i + 1..].contains(s),
+            "the message says {s:?} twice: {message}"
+        );
+    }
 }
 
 #[test]
@@ -180,4 +194,49 @@ fn a_crafted_replay_with_a_hostile_scene_exits_2_naming_the_field() {
         stderr.contains("crafted.tvdr") && stderr.contains("field duration_s"),
         "{stderr}"
     );
+}
+
+/// A recording whose tire file has moved away since: every replay command that re-simulates says
+/// which file and why, once.
+#[test]
+fn a_replay_whose_tire_file_moved_names_it_and_says_the_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/tires/pac2002_205_60R15.tir");
+    std::fs::copy(&tir, d.join("moved.tir")).unwrap();
+    std::fs::write(
+        d.join("s.ron"),
+        "(duration_s: 0.2, tire: (file: \"moved.tir\"))",
+    )
+    .unwrap();
+    let out = tvdsim(
+        &[
+            "run", "--quiet", "--out", "o", "--record", "r.tvdr", "s.ron",
+        ],
+        d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::rename(d.join("moved.tir"), d.join("elsewhere.tir")).unwrap();
+    for cmd in [
+        &["replay", "verify", "r.tvdr"][..],
+        &["replay", "export", "--csv", "x.csv", "r.tvdr"],
+    ] {
+        let out = tvdsim(cmd, d);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        // Exit 1 today (the run cannot be rebuilt); issue 26's embedded files will make it 2.
+        assert!(
+            matches!(out.status.code(), Some(1 | 2)),
+            "tvdsim {}: {stderr}",
+            cmd.join(" ")
+        );
+        assert!(stderr.contains("moved.tir"), "{stderr}");
+        assert!(stderr.contains("No such file"), "{stderr}");
+        assert_says_each_cause_once(&stderr);
+    }
+    // The scene itself now refuses the same way, with exit 2.
+    assert_bad_input(&["check", "s.ron"], d, "moved.tir");
 }

@@ -6,10 +6,15 @@
 //! reader, the engine's scenes, plans, replays and exports, the command line) reads and names files
 //! through this crate. It imports only `std` and `crc32fast`.
 //!
-//! Its API: [`MAX_TEXT_BYTES`] and [`read_text`] (capped text input), the safe file stems, and the
-//! atomic writers.
+//! Its API: [`MAX_TEXT_BYTES`] and [`read_text`] (capped text input), the safe file stems, the
+//! atomic writers, and [`error_chain`], the one text of an error and its causes that every
+//! message about a file goes through.
 
 #![warn(missing_docs)]
+
+mod message;
+
+pub use message::error_chain;
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};

@@ -74,5 +74,5 @@ pub fn parameter_error(py: Python<'_>, e: &tvdsim_engine::sweep::ParameterError)
 
 /// A run's failure, with the engine's whole chain of causes in one line.
 pub fn run_error(e: &anyhow::Error) -> PyErr {
-    RunError::new_err(format!("{e:#}"))
+    RunError::new_err(tvdsim_engine::files::error_chain(&**e))
 }

@@ -83,7 +83,7 @@ fn step_error(e: StepError) -> PyErr {
 }
 
 fn engine_error(e: anyhow::Error) -> PyErr {
-    PyValueError::new_err(format!("{e:#}"))
+    PyValueError::new_err(tvdsim_engine::files::error_chain(&*e))
 }
 
 /// The sample as a dict of the CSV's columns (numbers as floats, an actuator's state as its

@@ -38,7 +38,7 @@ fn start_segment(
     let car = match build_car(&seg.header.scene) {
         Ok(car) => car,
         Err(e) => {
-            pb.message = format!("segment {}: {e:#}", k + 1);
+            pb.message = format!("segment {}: {}", k + 1, crate::files::error_chain(&*e));
             return;
         }
     };

@@ -199,7 +199,7 @@ fn run_job(job: Job, out_dir: &Path, keep_history: bool) -> Done {
     match result {
         Err(e) => Done {
             job,
-            metrics: Err(format!("{e:#}")),
+            metrics: Err(crate::files::error_chain(&*e)),
             csv: None,
             plot: None,
         },

@@ -43,7 +43,10 @@ impl ResultRow {
                 (cells, r.summary.wall_time_s)
             }
             Err(e) => (
-                vec![("error".to_string(), Value::String(format!("{e:#}")))],
+                vec![(
+                    "error".to_string(),
+                    Value::String(crate::files::error_chain(&**e)),
+                )],
                 0.0,
             ),
         };
