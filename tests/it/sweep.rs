@@ -416,3 +416,73 @@ fn a_maneuver_sweep_has_the_maneuver_metrics_as_columns() {
         );
     }
 }
+
+/// A plan of two blocks over the same values puts two rows on every plotted point: the plot is
+/// refused, naming the results file, the cell, the column that tells the rows apart and `--only`
+/// with its values; with `--only` it draws.
+#[test]
+fn plot_refuses_two_blocks_on_one_cell_and_draws_with_only() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["block-a", "block-b"] {
+        std::fs::write(
+            dir.path().join(format!("{name}.ron")),
+            format!("(name: {name:?}, duration_s: 2.0, maneuver: (launch_s: 0.5))"),
+        )
+        .unwrap();
+    }
+    let block = |base: &str| {
+        format!(
+            "(base: {base:?}, combine: Grid, parameters: [\
+             (path: \"maneuver.steer_deg.initial\", values: [1.0, 2.0]), \
+             (path: \"vehicle.cg_to_front_axle_m\", values: [1.14, 1.25])])"
+        )
+    };
+    std::fs::write(
+        dir.path().join("two.sweep.ron"),
+        format!(
+            "Sweep(base: \"block-a.ron\", blocks: [{}, {}])",
+            block("block-a.ron"),
+            block("block-b.ron")
+        ),
+    )
+    .unwrap();
+    ok(&tvdsim(
+        dir.path(),
+        &["sweep", "two.sweep.ron", "--out", "two"],
+        &[],
+    ));
+    let plot = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "plot",
+            "two",
+            "--x",
+            "maneuver.steer_deg.initial",
+            "--y",
+            "vehicle.cg_to_front_axle_m",
+            "--value",
+            "radius_m",
+            "--out",
+            "map.png",
+        ];
+        args.extend(extra);
+        tvdsim(dir.path(), &args, &[])
+    };
+    let refused = plot(&[]);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(err.contains("results.csv"), "{err}");
+    assert!(err.contains("index 0, 4"), "{err}");
+    assert!(
+        err.contains("the cell maneuver.steer_deg.initial=1 vehicle.cg_to_front_axle_m=1.14"),
+        "{err}"
+    );
+    assert!(err.contains("scene"), "{err}");
+    assert!(
+        err.contains("--only scene=block-a or --only scene=block-b"),
+        "{err}"
+    );
+    assert!(!dir.path().join("map.png").exists());
+    ok(&plot(&["--only", "scene=block-b"]));
+    assert!(std::fs::metadata(dir.path().join("map.png")).unwrap().len() > 10_000);
+}

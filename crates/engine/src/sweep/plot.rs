@@ -88,9 +88,97 @@ pub struct PlotAxes<'a> {
     pub value: &'a str,
 }
 
+/// The first plotted point that more than one row falls on, as an error naming the point, the
+/// columns that differ between those rows and `--only` with their values. Two rows on one point
+/// would otherwise be drawn over each other (a heatmap cell, or a line's x twice), showing either
+/// one without saying so: e.g. a plan of two blocks that sweep the same values.
+fn refuse_shared_points(
+    table: &ResultsTable,
+    key_columns: &[usize],
+    skip: &[usize],
+    point: impl Fn(&[String]) -> String,
+) -> anyhow::Result<()> {
+    let mut groups: Vec<(Vec<&str>, Vec<usize>)> = Vec::new();
+    for (i, row) in table.rows.iter().enumerate() {
+        let key: Vec<&str> = key_columns.iter().map(|&k| row[k].as_str()).collect();
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, rows)) => rows.push(i),
+            None => groups.push((key, vec![i])),
+        }
+    }
+    let Some((_, rows)) = groups.iter().find(|(_, rows)| rows.len() > 1) else {
+        return Ok(());
+    };
+    let index = table.column("index").ok();
+    // The columns whose cells differ between the rows: text columns (such as `scene`, a block's
+    // scene name) first, as they are the ones that tell the rows apart; numbers after.
+    let mut text = Vec::new();
+    let mut numeric = Vec::new();
+    for k in 0..table.columns.len() {
+        if Some(k) == index || table.columns[k] == "hash" || skip.contains(&k) {
+            continue;
+        }
+        let mut values: Vec<&str> = Vec::new();
+        for &i in rows {
+            let v = table.rows[i][k].as_str();
+            if !values.contains(&v) {
+                values.push(v);
+            }
+        }
+        if values.len() > 1 {
+            if values.iter().all(|v| v.parse::<f64>().is_ok()) {
+                numeric.push((k, values));
+            } else {
+                text.push((k, values));
+            }
+        }
+    }
+    let differing: Vec<&(usize, Vec<&str>)> = text.iter().chain(&numeric).collect();
+    let row_names: Vec<String> = rows
+        .iter()
+        .map(|&i| match index {
+            Some(k) => table.rows[i][k].clone(),
+            None => format!("#{}", i + 1),
+        })
+        .collect();
+    let point = point(&table.rows[rows[0]]);
+    let Some((pick, values)) = differing.first() else {
+        bail!(
+            "{} rows (index {}) fall on one plotted point, {point}, and agree in every column",
+            rows.len(),
+            row_names.join(", ")
+        );
+    };
+    const SHOWN: usize = 8;
+    let mut names: Vec<&str> = differing
+        .iter()
+        .take(SHOWN)
+        .map(|(k, _)| table.columns[*k].as_str())
+        .collect();
+    if differing.len() > SHOWN {
+        names.push("...");
+    }
+    let column = &table.columns[*pick];
+    let choices: Vec<String> = values
+        .iter()
+        .map(|v| format!("--only {column}={v}"))
+        .collect();
+    bail!(
+        "{} rows (index {}) fall on one plotted point, {point}: they differ in {} column(s): {}; \
+         pick one with --only COLUMN=VALUE, e.g. {}",
+        rows.len(),
+        row_names.join(", "),
+        differing.len(),
+        names.join(", "),
+        choices.join(" or ")
+    )
+}
+
 /// Plots the table to a PNG at `out`. With one axis, points that share the other swept
 /// parameters' values make one line (labelled with them); with two, each (x, y) cell of the grid
 /// shows the value (the other parameters must then be constant, or the cell would be ambiguous).
+/// More than one row on one plotted point (one x of one line, or one cell) is refused, naming
+/// the columns that tell those rows apart and `--only` to keep one of them.
 pub fn plot_results(
     table: &ResultsTable,
     parameters: &[String],
@@ -119,6 +207,27 @@ pub fn plot_results(
             .collect::<Vec<_>>()
             .join(" ")
     };
+    let x_column = table.column(axes.x)?;
+    let y_column = axes.y.map(|y| table.column(y)).transpose()?;
+    let value_column = table.column(axes.value)?;
+    let mut key: Vec<usize> = vec![x_column];
+    key.extend(y_column);
+    if y_column.is_none() {
+        key.extend(&others);
+    }
+    let point = |row: &[String]| {
+        let mut at: Vec<String> = vec![format!("{}={}", axes.x, row[x_column])];
+        at.extend(y_column.map(|k| format!("{}={}", table.columns[k], row[k])));
+        let line = label(row);
+        match (y_column, line.is_empty()) {
+            (Some(_), _) => format!("the cell {}", at.join(" ")),
+            (None, true) => format!("{} of the line", at[0]),
+            (None, false) => format!("{} of the line {line}", at[0]),
+        }
+    };
+    if axes.y.is_none() {
+        refuse_shared_points(table, &key, &[value_column], point)?;
+    }
     match axes.y {
         None => {
             let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
@@ -163,6 +272,7 @@ pub fn plot_results(
                     axes.x
                 );
             }
+            refuse_shared_points(table, &key, &[value_column], point)?;
             let ys = table.numbers(y)?;
             let map = Heatmap {
                 title: format!("{} over {} and {y}", axes.value, axes.x),
@@ -247,5 +357,44 @@ mod tests {
             value: "radius_m",
         };
         assert!(plot_results(&t, &one, &axes, &dir.path().join("y.png")).is_err());
+    }
+
+    /// Two blocks over the same values: each cell, and each x of a line, holds two rows.
+    #[test]
+    fn rows_sharing_a_plotted_point_are_refused_naming_the_columns_and_only() {
+        let mut t = table();
+        t.columns.push("scene".into());
+        let mut second = t.rows.clone();
+        for r in &mut t.rows {
+            r.push("a".into());
+        }
+        for (i, r) in second.iter_mut().enumerate() {
+            r[0] = (9 + i).to_string();
+            r[4] = (i as f64 * 7.0).to_string();
+            r.push("b".into());
+        }
+        t.rows.extend(second);
+        let dir = tempfile::tempdir().unwrap();
+        let params = ["i_sl".to_string(), "i_ss".to_string()];
+        let heat = PlotAxes {
+            x: "i_sl",
+            y: Some("i_ss"),
+            value: "radius_m",
+        };
+        let e = plot_results(&t, &params, &heat, &dir.path().join("h.png")).unwrap_err();
+        let e = e.to_string();
+        assert!(e.contains("index 0, 9"), "{e}");
+        assert!(e.contains("the cell i_sl=1.35 i_ss=1.8"), "{e}");
+        assert!(e.contains("1 column(s): scene"), "{e}");
+        assert!(e.contains("--only scene=a or --only scene=b"), "{e}");
+        let line = PlotAxes { y: None, ..heat };
+        let e = plot_results(&t, &params, &line, &dir.path().join("l.png")).unwrap_err();
+        assert!(
+            e.to_string().contains("i_sl=1.35 of the line i_ss=1.8"),
+            "{e}"
+        );
+        let one = t.filtered("scene", "b").unwrap();
+        plot_results(&one, &params, &heat, &dir.path().join("h.png")).unwrap();
+        plot_results(&one, &params, &line, &dir.path().join("l.png")).unwrap();
     }
 }
