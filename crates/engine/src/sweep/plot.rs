@@ -111,7 +111,7 @@ fn refuse_shared_points(
     };
     let index = table.column("index").ok();
     // The columns whose cells differ between the rows: text columns (such as `scene`, a block's
-    // scene name) first, as they are the ones that tell the rows apart; numbers after.
+    // scene name) first, as they are the ones that tell blocks apart; numbers after.
     let mut text = Vec::new();
     let mut numeric = Vec::new();
     for k in 0..table.columns.len() {
@@ -133,6 +133,18 @@ fn refuse_shared_points(
             }
         }
     }
+    // The fewer values a column holds over the whole table, the likelier it names a block (the
+    // scene) rather than an outcome (a free text such as `outcome_reason`): those first.
+    let distinct = |k: usize| {
+        let mut seen: Vec<&str> = Vec::new();
+        for r in &table.rows {
+            if !seen.contains(&r[k].as_str()) {
+                seen.push(&r[k]);
+            }
+        }
+        seen.len()
+    };
+    text.sort_by_cached_key(|(k, _)| distinct(*k));
     let differing: Vec<&(usize, Vec<&str>)> = text.iter().chain(&numeric).collect();
     let row_names: Vec<String> = rows
         .iter()
