@@ -32,13 +32,14 @@
 //!   pure-pursuit driver, so that a split-mu launch does not turn the car before its episode.
 
 use tvdsim_engine::scene::{LAUNCH_ACCEL_MPS2, ManeuverKind, Scene, SineWithDwell, SteerDirection};
-use tvdsim_engine::sim::{
-    Actuators, BatchStepper, CarSnapshot, Drive, Sample, SimStatus, StepCommand, Stepper, Telemetry,
-};
+use tvdsim_engine::sim::{Actuators, CarSnapshot, Drive, StepCommand, Stepper};
 use tvdsim_engine::vehicle::{
-    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, FAR_M, PurePursuit, TargetPath, YawController,
-    first_order_step, grip_bound_radps, reference_yaw_rate_radps,
+    Car, FAR_M, PurePursuit, TargetPath, first_order_step, grip_bound_radps,
+    reference_yaw_rate_radps,
 };
+
+pub use super::cars::Cars;
+pub use super::facts::Facts;
 
 /// The numbers of each car's row, in order; the first seven are the environments'
 /// observation's first entries, so that they are one slice of the row.
@@ -117,183 +118,6 @@ impl Action {
             "actuators" => Action::Actuators,
             _ => return None,
         })
-    }
-}
-
-/// The cars of a simulator, one or many, as the fast path steps them.
-pub trait Cars {
-    /// How many.
-    fn len(&self) -> usize;
-    /// Car `i`'s latest sample.
-    fn sample(&self, i: usize) -> Option<&Sample>;
-    /// Car `i`'s telemetry.
-    fn telemetry(&self, i: usize) -> &Telemetry;
-    /// Car `i`'s status.
-    fn status(&self, i: usize) -> &SimStatus;
-    /// Car `i`'s scene time (the next tick's start).
-    fn time_s(&self, i: usize) -> f64;
-    /// Car `i`'s scene.
-    fn scene(&self, i: usize) -> &Scene;
-    /// `ticks` ticks of every car whose run is on, car `i` holding `commands[i]`.
-    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()>;
-    /// Car `i`'s whole state.
-    fn snapshot(&self, i: usize) -> anyhow::Result<CarSnapshot>;
-    /// Car `i` put back to a state.
-    fn restore(&mut self, i: usize, snapshot: &CarSnapshot) -> anyhow::Result<()>;
-}
-
-impl Cars for Stepper {
-    fn len(&self) -> usize {
-        1
-    }
-    fn sample(&self, _: usize) -> Option<&Sample> {
-        Stepper::sample(self)
-    }
-    fn telemetry(&self, _: usize) -> &Telemetry {
-        Stepper::telemetry(self)
-    }
-    fn status(&self, _: usize) -> &SimStatus {
-        Stepper::status(self)
-    }
-    fn time_s(&self, _: usize) -> f64 {
-        Stepper::time_s(self)
-    }
-    fn scene(&self, _: usize) -> &Scene {
-        Stepper::scene(self)
-    }
-    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()> {
-        if Stepper::status(self).finished {
-            // The run is over: the car keeps its last state (as a batch's finished car does).
-            return Ok(());
-        }
-        self.step(&commands[0], ticks)?;
-        Ok(())
-    }
-    fn snapshot(&self, _: usize) -> anyhow::Result<CarSnapshot> {
-        Stepper::snapshot(self)
-    }
-    fn restore(&mut self, _: usize, snapshot: &CarSnapshot) -> anyhow::Result<()> {
-        Stepper::restore(self, snapshot)
-    }
-}
-
-impl Cars for BatchStepper {
-    fn len(&self) -> usize {
-        BatchStepper::len(self)
-    }
-    fn sample(&self, i: usize) -> Option<&Sample> {
-        self.car(i).and_then(|c| c.sample())
-    }
-    fn telemetry(&self, i: usize) -> &Telemetry {
-        self.car(i).expect("a car of the batch").telemetry()
-    }
-    fn status(&self, i: usize) -> &SimStatus {
-        self.car(i).expect("a car of the batch").status()
-    }
-    fn time_s(&self, i: usize) -> f64 {
-        self.car(i).expect("a car of the batch").time_s()
-    }
-    fn scene(&self, i: usize) -> &Scene {
-        self.car(i).expect("a car of the batch").scene()
-    }
-    fn tick(&mut self, commands: &[StepCommand], ticks: u32) -> anyhow::Result<()> {
-        self.step(commands, ticks)?;
-        Ok(())
-    }
-    fn snapshot(&self, i: usize) -> anyhow::Result<CarSnapshot> {
-        self.snapshot_car(i)
-    }
-    fn restore(&mut self, i: usize, snapshot: &CarSnapshot) -> anyhow::Result<()> {
-        self.restore_car(i, snapshot)
-    }
-}
-
-/// The car's facts the fast path and the environments need, from the scene and the car as built.
-#[derive(Debug, Clone)]
-pub struct Facts {
-    /// Physics step (s).
-    pub dt_s: f64,
-    /// Wheelbase (m).
-    pub wheelbase_m: f64,
-    /// CG to rear axle (m).
-    pub cg_to_rear_m: f64,
-    /// Steering-wheel to road-wheel ratio.
-    pub steering_ratio: f64,
-    /// The single-track model's own understeer gradient (rad/(m/s^2)).
-    pub model_gradient_rad_per_mps2: f64,
-    /// The reference's target gradient (rad/(m/s^2)).
-    pub target_gradient_rad_per_mps2: f64,
-    /// The tire's nominal friction coefficient.
-    pub nominal_mu: f64,
-    /// The reference's share of the grip bound.
-    pub grip_fraction: f64,
-    /// The reference's steer shaping (s).
-    pub reference_time_constant_s: f64,
-    /// Largest press-on force per actuator (N).
-    pub max_actuator_force_n: f64,
-    /// The largest yaw moment the actuators make, turning left and right (N m, both >= 0).
-    pub envelope_nm: [f64; 2],
-    /// Actuators of the driveline (0 or 2).
-    pub actuators: usize,
-    /// Their names.
-    pub actuator_names: Vec<String>,
-    /// The car's outline around the CG: front, rear, half width (m).
-    pub outline_m: [f64; 3],
-}
-
-impl Facts {
-    /// The facts of car `car` of scene `scene`.
-    pub fn of(scene: &Scene, car: &Car) -> Self {
-        let yc: &YawController = &car.yaw_control;
-        let p = &car.params;
-        // The envelope driving straight at the rear wheels' static loaded radius (the allocator
-        // uses the radius of the moment; this is the scale an action of 1 asks for).
-        let rear_radius_m = car.corners[2..]
-            .iter()
-            .map(|c| p.wheel_radius_m - c.static_load_n / p.tire_vertical_stiffness_npm)
-            .sum::<f64>()
-            / 2.0;
-        let max_force = yc.spec.max_actuator_force_n;
-        let envelope_nm = match yc.authority {
-            Some(a) => {
-                let m = [0, 1].map(|i| a.moment_per_n(i, yc.track_m, rear_radius_m));
-                [
-                    m.iter().map(|x| x.max(0.0)).fold(0.0, f64::max) * max_force,
-                    m.iter().map(|x| (-x).max(0.0)).fold(0.0, f64::max) * max_force,
-                ]
-            }
-            None => [0.0, 0.0],
-        };
-        let width = p.track_m + car.tire.coefficients.width_m.unwrap_or(0.21);
-        Self {
-            dt_s: scene.step_s,
-            wheelbase_m: p.wheelbase_m,
-            cg_to_rear_m: p.wheelbase_m - p.cg_to_front_axle_m,
-            steering_ratio: p.steering_ratio,
-            model_gradient_rad_per_mps2: yc.model.understeer_gradient_rad_per_mps2(),
-            target_gradient_rad_per_mps2: yc.target_gradient_rad_per_mps2(),
-            nominal_mu: yc.nominal_mu,
-            grip_fraction: yc.spec.grip_fraction,
-            reference_time_constant_s: yc.spec.reference_time_constant_s,
-            max_actuator_force_n: max_force,
-            envelope_nm,
-            actuators: car.driveline.actuators.len(),
-            actuator_names: car
-                .driveline
-                .actuators
-                .iter()
-                .map(|a| a.name.clone())
-                .collect(),
-            // The lane change's outline for the cone test (sim's ManeuverTrace): the body shell
-            // or the wheels, whichever reaches further.
-            outline_m: [
-                f64::from(BODY_HALF_EXTENTS.x + BODY_CENTRE_FROM_CG.x)
-                    .max(p.cg_to_front_axle_m + p.wheel_radius_m),
-                f64::from(BODY_HALF_EXTENTS.x - BODY_CENTRE_FROM_CG.x)
-                    .max(p.wheelbase_m - p.cg_to_front_axle_m + p.wheel_radius_m),
-                f64::from(BODY_HALF_EXTENTS.z).max(0.5 * width),
-            ],
-        }
     }
 }
 
