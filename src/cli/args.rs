@@ -48,6 +48,28 @@ pub(crate) enum Command {
     /// The standard maneuvers (ISO 4138, ISO 7401, FMVSS 126, ISO 3888-2) for every driveline,
     /// passive and with the yaw-rate controller, on dry and wet: tables, CSVs, PNGs, --json.
     Maneuvers(ManeuversArgs),
+    /// Export an FMI 2.0 Co-Simulation FMU: the vehicle of a scene (`tvdsim fmu SCENE -o car.fmu`),
+    /// or a driveline on its own (`tvdsim fmu --driveline Rav-TVD -o rav.fmu`).
+    Fmu(FmuArgs),
+}
+
+// `tvdsim fmu`: what to export, where, and the library to put in it.
+#[derive(Args, Debug)]
+pub(crate) struct FmuArgs {
+    /// The scene whose vehicle the FMU is (its tire file goes in too).
+    #[arg(required_unless_present = "driveline", conflicts_with = "driveline")]
+    pub(crate) scene: Option<PathBuf>,
+    /// A driveline FMU instead: SA, OD, SPC-TVD, STC-TVD or Rav-TVD, or a RON file holding a
+    /// scene's `driveline:` value such as `(kind: Rav-TVD, config: 2)`.
+    #[arg(long)]
+    pub(crate) driveline: Option<String>,
+    /// The FMU file to write (an existing one is replaced).
+    #[arg(short, long)]
+    pub(crate) out: PathBuf,
+    /// The FMU library to pack (default: $TVDSIM_FMU_LIBRARY, else libtvdsim_fmu.so beside
+    /// this executable, where `cargo build --release --workspace` puts it).
+    #[arg(long)]
+    pub(crate) library: Option<PathBuf>,
 }
 
 // `tvdsim maneuvers`: which maneuvers, drivelines and surface, and where the files go.

@@ -12,6 +12,7 @@ mod args;
 mod check;
 mod configs;
 mod drive;
+mod fmu;
 mod maneuvers;
 mod mcap;
 mod output;
@@ -81,5 +82,6 @@ pub fn run(cli: Cli) -> Result<(), Exit> {
         Some(Command::Tire(a)) => tire::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Maneuvers(a)) => maneuvers::run(&a),
+        Some(Command::Fmu(a)) => fmu::run(&a),
     }
 }

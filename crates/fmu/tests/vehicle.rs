@@ -1,0 +1,191 @@
+//! The vehicle FMU called as an importer calls it: the same run as `tvdsim run` bit for bit,
+//! several instances side by side, reset, the FMU state.
+
+mod common;
+
+use common::{Fmu, OK, scene, unpack};
+use tvdsim_engine::scene::Scene;
+use tvdsim_engine::sim::{Sample, build_car, maneuver_command, run_to_end};
+use tvdsim_fmu::FmuKind;
+
+const SCENE: &str = "scenes/paper/actuation_ravtvd_5deg_b1.ron";
+
+/// The outputs compared with a sample, by name.
+fn outputs(s: &Sample) -> Vec<(&'static str, f64)> {
+    vec![
+        ("speed_kmh", s.speed_kmh),
+        ("yaw_rate_degps", s.yaw_rate_degps),
+        ("lateral_accel_mps2", s.lateral_accel_mps2),
+        ("sideslip_deg", s.sideslip_deg),
+        ("x_m", s.x_m),
+        ("y_m", s.y_m),
+        ("heading_deg", s.heading_deg),
+        ("roll_deg", s.roll_deg),
+        ("drive_torque_out_nm", s.drive_torque_nm),
+        ("fl_omega_radps", s.wheels[0].omega_radps),
+        ("fr_omega_radps", s.wheels[1].omega_radps),
+        ("rl_omega_radps", s.wheels[2].omega_radps),
+        ("rr_omega_radps", s.wheels[3].omega_radps),
+        ("actuator1_applied_force_n", s.actuators[0].force_n),
+        ("actuator1_torque_nm", s.actuators[0].torque_nm),
+        ("actuator2_torque_nm", s.actuators[1].torque_nm),
+    ]
+}
+
+/// Steps `fmu` over the scene's schedules in steps of `ticks` ticks, the inputs set at each
+/// communication point from the schedules there; calls `each` after every step with the tick.
+fn drive(fmu: &Fmu, scene: &Scene, ticks: u64, mut each: impl FnMut(u64)) {
+    let dt = scene.step_s;
+    let end = ((scene.maneuver.launch_s + scene.duration_s) / dt).round() as u64;
+    let mut tick = 0;
+    while tick < end {
+        // The time the run's tick starts at (`SimSettings::time_at`).
+        let t = tick as f64 * dt - scene.maneuver.launch_s;
+        let c = maneuver_command(&scene.maneuver, t);
+        assert_eq!(fmu.set("steer_deg", c.steer_deg), OK);
+        assert_eq!(fmu.set("target_speed_kmh", c.target_speed_kmh), OK);
+        assert_eq!(fmu.set("actuator1_force_n", c.actuator_n[0]), OK);
+        assert_eq!(fmu.set("actuator2_force_n", c.actuator_n[1]), OK);
+        let n = ticks.min(end - tick);
+        assert_eq!(fmu.step(t, n as f64 * dt), OK, "{}", fmu.last_log());
+        tick += n;
+        each(tick);
+    }
+}
+
+fn tick_of(scene: &Scene, t_s: f64) -> u64 {
+    ((t_s + scene.maneuver.launch_s) / scene.step_s).round() as u64
+}
+
+#[test]
+fn ten_millisecond_steps_give_the_headless_run_bit_for_bit() {
+    let scene = scene(SCENE);
+    let run = run_to_end(&scene, build_car(&scene).unwrap(), |_| {}, |_| {});
+    let by_tick: std::collections::HashMap<u64, &Sample> = run
+        .telemetry
+        .history
+        .iter()
+        .map(|s| (tick_of(&scene, s.t_s), s))
+        .collect();
+    let u = unpack(&FmuKind::Vehicle(Box::new(scene.clone())));
+    let fmu = Fmu::new(&u).unwrap();
+    assert_eq!(fmu.start(-scene.maneuver.launch_s), OK);
+    let mut compared = 0;
+    drive(&fmu, &scene, 2, |tick| {
+        if let Some(s) = by_tick.get(&tick) {
+            for (name, want) in outputs(s) {
+                let got = fmu.get(name);
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "{name} at tick {tick}: {got} vs {want}"
+                );
+            }
+            assert_eq!(
+                fmu.get_int("actuator1_state"),
+                tvdsim_fmu::slip_code(s.actuators[0].state)
+            );
+            compared += 1;
+        }
+    });
+    // The history's samples every 20 ms over 16 s, each at the end of a 10 ms step.
+    assert!(compared > 790, "{compared} samples compared");
+    let last = run.telemetry.latest.as_ref().unwrap();
+    for (name, want) in outputs(last) {
+        assert_eq!(fmu.get(name).to_bits(), want.to_bits(), "{name} at the end");
+    }
+    // The B1 brake moved torque: the comparison is of a car that turns and brakes.
+    assert!(last.actuators[0].torque_nm.abs() > 100.0);
+    assert!(last.yaw_rate_degps > 5.0);
+}
+
+/// Runs the scene to the end in steps of `ticks` and gives the final outputs.
+fn final_outputs(fmu: &Fmu, scene: &Scene, ticks: u64) -> Vec<f64> {
+    drive(fmu, scene, ticks, |_| {});
+    ["x_m", "y_m", "yaw_rate_degps", "rl_hub_torque_nm"]
+        .map(|n| fmu.get(n))
+        .to_vec()
+}
+
+#[test]
+fn instances_side_by_side_keep_their_own_state_and_a_reset_runs_again() {
+    let mut scene = scene(SCENE);
+    scene.duration_s = 1.0;
+    let u = unpack(&FmuKind::Vehicle(Box::new(scene.clone())));
+    let a = Fmu::new(&u).unwrap();
+    let b = Fmu::new(&u).unwrap();
+    // b heavier: its own parameters as well as its own state.
+    assert_eq!(b.set("mass_kg", 1900.0), OK, "{}", b.last_log());
+    assert_eq!(a.start(-scene.maneuver.launch_s), OK);
+    assert_eq!(b.start(-scene.maneuver.launch_s), OK);
+    assert_eq!(b.get("mass_kg"), 1900.0);
+    assert_ne!(a.get("mass_kg"), 1900.0);
+    let t0 = -scene.maneuver.launch_s;
+    let (mut ta, mut tb) = (t0, t0);
+    for k in 0..700 {
+        assert_eq!(a.set("target_speed_kmh", 60.0), OK);
+        assert_eq!(a.step(ta, 0.01), OK, "{}", a.last_log());
+        ta += 0.01;
+        if k % 2 == 0 {
+            assert_eq!(b.set("target_speed_kmh", 30.0), OK);
+            assert_eq!(b.step(tb, 0.02), OK, "{}", b.last_log());
+            tb += 0.02;
+        }
+    }
+    let (va, vb) = (a.get("speed_kmh"), b.get("speed_kmh"));
+    assert!(
+        (va - 60.0).abs() < 3.0 && (vb - 30.0).abs() < 3.0,
+        "{va} {vb}"
+    );
+    // a alone, after a reset, gives what a fresh instance gives.
+    assert_eq!(a.reset(), OK);
+    assert_eq!(a.start(t0), OK);
+    let again = final_outputs(&a, &scene, 2);
+    let fresh = Fmu::new(&u).unwrap();
+    assert_eq!(fresh.start(t0), OK);
+    let first = final_outputs(&fresh, &scene, 4);
+    assert_eq!(
+        again, first,
+        "reset instance vs fresh one (steps of 10 and 20 ms)"
+    );
+}
+
+#[test]
+fn a_saved_state_goes_on_the_same_way_each_time_it_is_restored() {
+    let mut scene = scene(SCENE);
+    scene.duration_s = 2.0;
+    let u = unpack(&FmuKind::Vehicle(Box::new(scene.clone())));
+    let fmu = Fmu::new(&u).unwrap();
+    let t0 = -scene.maneuver.launch_s;
+    assert_eq!(fmu.start(t0), OK);
+    assert_eq!(fmu.set("steer_deg", 3.0), OK);
+    let mut t = t0;
+    for _ in 0..650 {
+        assert_eq!(fmu.step(t, 0.01), OK);
+        t += 0.01;
+    }
+    let saved = fmu.save();
+    let go_on = |t: f64| {
+        let mut t = t;
+        for _ in 0..50 {
+            assert_eq!(fmu.step(t, 0.01), OK, "{}", fmu.last_log());
+            t += 0.01;
+        }
+        ["x_m", "y_m", "yaw_rate_degps"].map(|n| fmu.get(n))
+    };
+    let straight_on = go_on(t);
+    fmu.restore(saved);
+    let first = go_on(t);
+    fmu.restore(saved);
+    let second = go_on(t);
+    fmu.free_state(saved);
+    assert_eq!(first, second, "two restores of one state");
+    // A restore is the state it was taken from to the rounding of the body's attitude (the
+    // engine's CarSnapshot): within a micrometre after half a second, not bit for bit.
+    for (a, b) in first.iter().zip(&straight_on) {
+        assert!(
+            (a - b).abs() < 1e-6 * (1.0 + b.abs()),
+            "{first:?} vs {straight_on:?}"
+        );
+    }
+}
