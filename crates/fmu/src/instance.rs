@@ -23,7 +23,7 @@ pub enum Model {
 /// A saved state (`fmi2FMUstate`).
 pub enum Saved {
     /// A vehicle's.
-    Vehicle(VehicleState),
+    Vehicle(Box<VehicleState>),
     /// A driveline's.
     Driveline(Box<DrivelineModel>),
 }
@@ -325,7 +325,7 @@ impl Instance {
     /// fmi2GetFMUstate.
     pub fn save(&self) -> Result<Saved, ModelError> {
         Ok(match &self.model {
-            Model::Vehicle(m) => Saved::Vehicle(m.save()?),
+            Model::Vehicle(m) => Saved::Vehicle(Box::new(m.save()?)),
             Model::Driveline(m) => Saved::Driveline(m.save()),
         })
     }

@@ -3,7 +3,7 @@
 //! One library serves both kinds: `tvdsim fmu` packs it as `binaries/linux64/tvdsim_fmu.so` with
 //! a `modelDescription.xml` ([`model_description`]) and the model's files in `resources/`
 //! ([`write_fmu`]); at `fmi2Instantiate` the library reads `resources/` and becomes the vehicle of
-//! the packaged scene ([`vehicle`]) or the packaged driveline ([`driveline`]).
+//! the packaged scene ([`VehicleModel`]) or the packaged driveline ([`DrivelineModel`]).
 //!
 //! The C interface is written by hand ([`ffi`]: `extern "C"` functions with the FMI 2.0 names and
 //! signatures, `#[repr(C)]` types): the standard's header is small and fixed, so the build needs

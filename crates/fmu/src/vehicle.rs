@@ -469,7 +469,7 @@ impl VehicleModel {
 
 /// The torque the driveline put on each rear wheel in the last tick (N m): the wheel shaft's
 /// inertia times its acceleration, less the tire's torque on it (the solve's applied load), as
-/// the driveline FMU reports it ([`super::driveline`]).
+/// the driveline FMU reports it ([`super::DrivelineModel`]).
 pub fn hub_torques(stepper: &Stepper) -> [f64; 2] {
     let world = stepper.world();
     let Some(mut q) = world.try_query::<&Car>() else {
