@@ -66,8 +66,9 @@ pub(crate) struct FmuArgs {
     /// The FMU file to write (an existing one is replaced).
     #[arg(short, long)]
     pub(crate) out: PathBuf,
-    /// The FMU library to pack (default: $TVDSIM_FMU_LIBRARY, else libtvdsim_fmu.so beside
-    /// this executable, where `cargo build --release --workspace` puts it).
+    /// The FMU library to pack (default: $TVDSIM_FMU_LIBRARY, else the newer of
+    /// libtvdsim_fmu.so beside this executable and deps/libtvdsim_fmu.so there, where
+    /// `cargo build --release -p tvdsim-fmu` and `cargo test --workspace` put it).
     #[arg(long)]
     pub(crate) library: Option<PathBuf>,
 }

@@ -46,25 +46,44 @@ fn usage(e: PackError) -> Exit {
     Exit::Usage(e.to_string())
 }
 
-/// The library to pack: `--library`, else `TVDSIM_FMU_LIBRARY`, else beside this executable.
+/// The library to pack: `--library`, else `TVDSIM_FMU_LIBRARY`, else the newer of
+/// `libtvdsim_fmu.so` beside this executable (where `cargo build --release -p tvdsim-fmu` or
+/// `--workspace` puts it) and `deps/libtvdsim_fmu.so` there (where `cargo test --workspace`
+/// leaves it: Cargo builds a member's cdylib for its tests but does not copy it up). The newer,
+/// so that a library left from an older build is never packed in place of the one just built.
 fn library(args: &FmuArgs) -> Result<PathBuf, Exit> {
-    let (path, from) = if let Some(p) = &args.library {
-        (p.clone(), "--library")
-    } else if let Some(p) = std::env::var_os("TVDSIM_FMU_LIBRARY") {
-        (PathBuf::from(p), "TVDSIM_FMU_LIBRARY")
+    let explicit = if let Some(p) = &args.library {
+        Some((p.clone(), "--library"))
     } else {
-        let exe = std::env::current_exe()
-            .map_err(|e| Exit::Failure(format!("cannot find this executable: {e}")))?;
-        let dir = exe.parent().map(PathBuf::from).unwrap_or_default();
-        (dir.join(LIBRARY_FILE), "beside the tvdsim executable")
+        std::env::var_os("TVDSIM_FMU_LIBRARY").map(|p| (PathBuf::from(p), "TVDSIM_FMU_LIBRARY"))
     };
-    if path.is_file() {
-        return Ok(path);
+    if let Some((path, from)) = explicit {
+        if path.is_file() {
+            return Ok(path);
+        }
+        return Err(missing(&format!("{} ({from})", path.display())));
     }
-    Err(Exit::Usage(format!(
-        "the FMU library {} ({from}) does not exist: build it with `cargo build --release \
-         -p tvdsim-fmu` (or `cargo build --release --workspace`), or name it with --library \
-         or TVDSIM_FMU_LIBRARY",
-        path.display()
-    )))
+    let exe = std::env::current_exe()
+        .map_err(|e| Exit::Failure(format!("cannot find this executable: {e}")))?;
+    let dir = exe.parent().map(PathBuf::from).unwrap_or_default();
+    let candidates = [dir.join(LIBRARY_FILE), dir.join("deps").join(LIBRARY_FILE)];
+    let newest = candidates
+        .iter()
+        .filter_map(|p| Some((std::fs::metadata(p).ok()?.modified().ok()?, p)))
+        .max_by_key(|(t, _)| *t);
+    match newest {
+        Some((_, p)) => Ok(p.clone()),
+        None => Err(missing(&format!(
+            "{} (beside the tvdsim executable)",
+            candidates[0].display()
+        ))),
+    }
+}
+
+fn missing(what: &str) -> Exit {
+    Exit::Usage(format!(
+        "the FMU library {what} does not exist: build it with `cargo build --release -p \
+         tvdsim-fmu` (or `cargo build --release --workspace`), or name it with --library or \
+         TVDSIM_FMU_LIBRARY"
+    ))
 }

@@ -181,11 +181,10 @@ fn a_saved_state_goes_on_the_same_way_each_time_it_is_restored() {
     fmu.free_state(saved);
     assert_eq!(first, second, "two restores of one state");
     // A restore is the state it was taken from to the rounding of the body's attitude (the
-    // engine's CarSnapshot): within a micrometre after half a second, not bit for bit.
+    // engine's CarSnapshot, whose own test bounds it so): below a millimetre and 0.001 deg/s
+    // after half a second of the turn, not bit for bit.
     for (a, b) in first.iter().zip(&straight_on) {
-        assert!(
-            (a - b).abs() < 1e-6 * (1.0 + b.abs()),
-            "{first:?} vs {straight_on:?}"
-        );
+        assert!((a - b).abs() < 1e-3, "{first:?} vs {straight_on:?}");
     }
+    assert!(straight_on[2] > 5.0, "the car yaws: {straight_on:?}");
 }
