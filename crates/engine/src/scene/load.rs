@@ -16,6 +16,7 @@ use super::positions::Lexed;
 use super::schema::Scene;
 use super::validate::{FieldError, validate_scene};
 use crate::tire::TirError;
+use crate::vehicle::Axle;
 
 /// Field name used when an error is about the file as a whole.
 pub const FILE_FIELD: &str = "<file>";
@@ -92,33 +93,48 @@ pub fn parse_scene_file(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let lexed = Lexed::new(text);
     let scene = parse_lexed(&lexed, path)?;
     let scene = with_files_from(scene, path.parent().unwrap_or(Path::new("")));
-    if scene.tire.file.is_some()
-        && let Err(e) = scene.tire.coefficients()
-    {
-        // An Unsupported error already says what is allowed.
-        let allowed = match e {
-            TirError::Unsupported { .. } => "",
-            _ => "a readable MF-Tyre 5.x property file (.tir), relative to the scene file",
-        };
-        return Err(lexed.field_error(
-            FieldError::new(TIRE_FILE_FIELD, e.to_string(), allowed),
-            path,
-        ));
+    for axle in Axle::BOTH {
+        let spec = scene.tire.for_axle(axle);
+        // One tire for both is read once.
+        if spec.file.is_none() || (axle == Axle::Rear && !scene.tire.is_per_axle()) {
+            continue;
+        }
+        if let Err(e) = spec.coefficients() {
+            // An Unsupported error already says what is allowed.
+            let allowed = match e {
+                TirError::Unsupported { .. } => "",
+                _ => "a readable MF-Tyre 5.x property file (.tir), relative to the scene file",
+            };
+            return Err(lexed.field_error(
+                FieldError::new(tire_file_field(&scene, axle), e.to_string(), allowed),
+                path,
+            ));
+        }
     }
     Ok(scene)
 }
 
-/// The field that names the tire file.
-const TIRE_FILE_FIELD: &str = "tire.file";
+/// The field that names the tire file of `axle`: the axle's own (`tire.rear.file`) where it
+/// gives one, else the shared `tire.file`.
+fn tire_file_field(scene: &Scene, axle: Axle) -> String {
+    let own = match axle {
+        Axle::Front => &scene.tire.front,
+        Axle::Rear => &scene.tire.rear,
+    };
+    match own.file {
+        Some(_) => format!("tire.{axle}.file"),
+        None => "tire.file".to_string(),
+    }
+}
 
-/// The scene with its file references (the tire file) resolved against `dir`, the scene file's
+/// The scene with its file references (the tire files, shared and per axle) resolved against `dir`, the scene file's
 /// folder, once and here only: the scene then means the same from any working directory, and a
 /// replay that embeds it re-simulates the same run.
 fn with_files_from(mut scene: Scene, dir: &Path) -> Scene {
-    if let Some(f) = &scene.tire.file
-        && Path::new(f).is_relative()
-    {
-        scene.tire.file = Some(dir.join(f).display().to_string());
+    for (_, f) in scene.tire.files_mut() {
+        if Path::new(f.as_str()).is_relative() {
+            *f = dir.join(f.as_str()).display().to_string();
+        }
     }
     scene
 }

@@ -43,8 +43,8 @@ pub use schema::{
     Expectations, Interpolation, ManeuverSpec, Outcome, OutputSpec, Scene, Schedule, TireSpec,
 };
 pub use tire::{
-    BUILTIN_LKY, NOMINAL_LOAD_BAND, RADIUS_TOLERANCE, TireFitWarning, TireScaling, builtin_tire,
-    tire_fit_warnings,
+    AxleTire, BUILTIN_LKY, NOMINAL_LOAD_BAND, RADIUS_TOLERANCE, TireFitWarning, TireScaling,
+    builtin_tire, tire_fit_warnings,
 };
 pub use validate::{
     FieldError, MAX_ACTUATOR_FORCE_N, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEER_DEG, MAX_STEP_S,

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::maneuvers::ManeuverKind;
-use super::tire::TireScaling;
+use super::tire::{AxleTire, TireScaling};
 use crate::driveline::DrivelineSpec;
 use crate::vehicle::{ControlSpec, SurfaceSpec, VehicleParams};
 
@@ -66,6 +66,11 @@ impl Default for Scene {
 
 /// Which tire: `None` = the built-in MF 5.2 passenger-car set ([`super::builtin_tire`]);
 /// otherwise a .tir file, relative to the scene file. The scaling factors multiply the set's own.
+///
+/// The file and factors given here are both axles'; an axle's own `front: (...)` or
+/// `rear: (...)` overrides the file, and factor by factor the scaling, for that axle
+/// (`tire: (file: "a.tir", scaling: (lmuy: 0.9), rear: (file: "b.tir", scaling: (lky: 1.1)))`
+/// gives the rear b.tir with LMUY x 0.9 and LKY x 1.1).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TireSpec {
@@ -79,6 +84,14 @@ pub struct TireSpec {
     /// Pacejka's table LKY instead of [`super::BUILTIN_LKY`] (see [`TireSpec::coefficients`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cornering_stiffness_scale: Option<f64>,
+    /// The front axle's own tire where it differs: its file and scaling factors override the
+    /// ones above for the front wheels (see [`TireSpec::for_axle`]). Left out when written
+    /// empty, so scenes and replays with one tire read and write as before.
+    #[serde(skip_serializing_if = "AxleTire::is_empty")]
+    pub front: AxleTire,
+    /// The rear axle's own tire where it differs, as `front`.
+    #[serde(skip_serializing_if = "AxleTire::is_empty")]
+    pub rear: AxleTire,
 }
 
 /// A piecewise schedule of one command over time t (s, 0 = start of the measured part).

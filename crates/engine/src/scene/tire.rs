@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::schema::TireSpec;
 use crate::driveline::ParamError;
 use crate::tire::{MfCoefficients, TirError};
-use crate::vehicle::{CORNER_NAMES, VehicleParams, corners, range};
+use crate::vehicle::{Axle, CORNER_NAMES, VehicleParams, corners, range};
 
 /// The built-in tire's cornering-stiffness scaling factor LKY, one of the calibrated values
 /// (README, "Calibration").
@@ -82,6 +82,15 @@ macro_rules! scaling {
                 )*
             }
 
+            /// Puts each factor `over` gives in the place of this one's.
+            fn override_with(&mut self, over: &TireScaling) {
+                $(
+                    if over.$field.is_some() {
+                        self.$field = over.$field;
+                    }
+                )*
+            }
+
             /// Every factor: (scene field name, `.tir` key, value, allowed range).
             pub(super) fn entries(&self) -> Vec<FactorEntry> {
                 vec![$((stringify!($field), $key, self.$field, FactorRange::$range),)*]
@@ -112,6 +121,14 @@ scaling! {
 }
 
 impl TireScaling {
+    /// These factors with `over`'s given ones in their place (a factor `over` leaves out keeps
+    /// this one's value).
+    pub fn overridden_by(&self, over: &TireScaling) -> TireScaling {
+        let mut out = *self;
+        out.override_with(over);
+        out
+    }
+
     /// Checks every factor given against its rule (see the type's doc: > 0 where the force needs
     /// the factor, >= 0 where 0 switches a term off); the first problem found, named by the
     /// factor's field (`lky`).
@@ -133,10 +150,74 @@ impl TireScaling {
     }
 }
 
+/// One axle's own tire, where it differs from the one the scene gives for both
+/// ([`TireSpec`]): a file in the place of the shared one, and factors in the place of the shared
+/// ones (a factor left out keeps the shared value, itself 1 when left out).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AxleTire {
+    /// A .tir file for this axle (relative to the scene file, as `tire.file`); None: the
+    /// shared one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Scaling factors for this axle, each overriding the shared factor of its name.
+    #[serde(skip_serializing_if = "TireScaling::is_empty")]
+    pub scaling: TireScaling,
+}
+
+impl AxleTire {
+    /// Whether it overrides nothing (then the axle's tire is the shared one).
+    pub fn is_empty(&self) -> bool {
+        self.file.is_none() && self.scaling.is_empty()
+    }
+}
+
+impl TireScaling {
+    /// Whether no factor is given.
+    pub fn is_empty(&self) -> bool {
+        *self == TireScaling::default()
+    }
+}
+
 impl TireSpec {
+    /// The tire of `axle` as a single-tire spec: the axle's own file where it gives one, else the
+    /// shared one; the shared factors with the axle's own in their place; the old
+    /// `cornering_stiffness_scale` as it is. For a scene without per-axle tires it is the spec
+    /// itself, so both axles get the very coefficients the one tire had.
+    pub fn for_axle(&self, axle: Axle) -> TireSpec {
+        let own = match axle {
+            Axle::Front => &self.front,
+            Axle::Rear => &self.rear,
+        };
+        TireSpec {
+            file: own.file.clone().or_else(|| self.file.clone()),
+            scaling: self.scaling.overridden_by(&own.scaling),
+            cornering_stiffness_scale: self.cornering_stiffness_scale,
+            front: AxleTire::default(),
+            rear: AxleTire::default(),
+        }
+    }
+
+    /// Whether the two axles' tires differ in what the scene gives (file or factors).
+    pub fn is_per_axle(&self) -> bool {
+        !(self.front.is_empty() && self.rear.is_empty())
+    }
+
+    /// The scene's tire files with the field each is written at (`file`, `front.file`,
+    /// `rear.file`), to resolve and to read.
+    pub fn files_mut(&mut self) -> impl Iterator<Item = (&'static str, &mut String)> {
+        [
+            ("file", self.file.as_mut()),
+            ("front.file", self.front.file.as_mut()),
+            ("rear.file", self.rear.file.as_mut()),
+        ]
+        .into_iter()
+        .filter_map(|(name, f)| f.map(|f| (name, f)))
+    }
+
     /// Checks the scene's own numbers on the tire: the old `cornering_stiffness_scale` > 0 and
-    /// every [`TireScaling`] factor in its range; the first problem found, named below the tire
-    /// (`scaling.lky`). The file's coefficients are checked as the file is read
+    /// every [`TireScaling`] factor in its range, the shared ones and each axle's; the first
+    /// problem found, named below the tire (`scaling.lky`, `rear.scaling.lmuy`). The file's coefficients are checked as the file is read
     /// ([`MfCoefficients::from_tir_file`]), and how the tire fits the car by
     /// [`tire_fit_warnings`].
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -149,11 +230,16 @@ impl TireSpec {
             )?;
         }
         let (name, scaling) = field!(self.scaling);
-        scaling.validate().map_err(|e| e.under(name))
+        scaling.validate().map_err(|e| e.under(name))?;
+        for (name, scaling) in [field!(self.front.scaling), field!(self.rear.scaling)] {
+            scaling.validate().map_err(|e| e.under(name))?;
+        }
+        Ok(())
     }
 
-    /// The coefficient set the car uses: the file's (or the built-in set), the old
-    /// `cornering_stiffness_scale` if the scene has it, then [`TireScaling`].
+    /// The coefficient set of the shared tire (both axles', where the scene gives no per-axle
+    /// tire): the file's (or the built-in set), the old `cornering_stiffness_scale` if the scene
+    /// has it, then [`TireScaling`]. An axle's own: `self.for_axle(axle).coefficients()`.
     ///
     /// The old field keeps its old meaning exactly: it multiplied the LKY of the file, or of
     /// Pacejka's table for the built-in tire (its default, 1.8, WAS the built-in calibration), so

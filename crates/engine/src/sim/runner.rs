@@ -12,20 +12,35 @@ use super::plugin::{LeanRapier, SimPlugin, deterministic_schedules};
 use super::settings::{SimClock, SimSettings};
 use super::stop::SimStatus;
 use super::telemetry::Telemetry;
-use crate::scene::Scene;
+use crate::scene::{Scene, TireSpec};
 use crate::tire::TireModel;
-use crate::vehicle::Car;
+use crate::vehicle::{Axle, Car};
 
 /// Virtual time handed to the app per update: many fixed ticks per update keeps Bevy's per-frame
 /// overhead out of the physics cost, and stays under `Time<Virtual>`'s 250 ms clamp.
 pub(super) const CHUNK: Duration = Duration::from_millis(100);
 
-/// Builds the car of a scene: its tire (the built-in set, or the .tir file, already resolved by
-/// [`crate::scene::load_scene`] against the scene file's folder, with the scene's scaling
-/// factors: [`crate::scene::TireSpec::coefficients`]), vehicle, driveline and yaw controller.
+/// Builds the car of a scene: each axle's tire ([`axle_tire`] of
+/// [`crate::scene::TireSpec::for_axle`]; one tire for both is read once), vehicle, driveline and
+/// yaw controller.
 pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
-    let tire = TireModel::new(scene.tire.coefficients()?);
-    Ok(Car::new(&scene.vehicle, &scene.driveline, tire)?.with_control(&scene.control))
+    let front = axle_tire(&scene.tire.for_axle(Axle::Front))?;
+    let rear = if scene.tire.is_per_axle() {
+        axle_tire(&scene.tire.for_axle(Axle::Rear))?
+    } else {
+        front.clone()
+    };
+    Ok(
+        Car::with_axle_tires(&scene.vehicle, &scene.driveline, [front, rear])?
+            .with_control(&scene.control),
+    )
+}
+
+/// One axle's tire model from its single-tire spec (the built-in set, or the .tir file, already
+/// resolved by [`crate::scene::load_scene`] against the scene file's folder, with the scene's
+/// scaling factors: [`TireSpec::coefficients`]).
+pub fn axle_tire(spec: &TireSpec) -> anyhow::Result<TireModel> {
+    Ok(TireModel::new(spec.coefficients()?))
 }
 
 /// Builds the headless app for a scene (not yet updated). `setup` adds to it before it is finished:

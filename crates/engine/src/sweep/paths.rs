@@ -15,7 +15,8 @@
 
 use serde_json::Value;
 
-use crate::scene::{Scene, TireScaling, TireSpec, validate_scene};
+use crate::scene::{AxleTire, Scene, TireScaling, TireSpec, validate_scene};
+use crate::vehicle::AxleParams;
 
 /// The driveline's field in a scene, and its kind tag.
 const DRIVELINE: &str = "driveline";
@@ -47,16 +48,32 @@ impl Resolved {
 }
 
 /// The scene as a generic tree, with the fields its serializer leaves out when unset (the tire's
-/// scaling factors, the old cornering-stiffness scale) present as `null`, so a path can name them.
+/// scaling factors, the old cornering-stiffness scale, the per-axle tires and an axle's own
+/// track, rates and toe) present, so a path can name them: an optional value as `null`, a
+/// per-axle tire as its (filled) empty struct, the toe as 0.
 pub(super) fn tree(scene: &Scene) -> Value {
     let mut t = serde_json::to_value(scene).expect("a scene always serializes to JSON");
+    let scaling = struct_fields::<TireScaling>();
+    let axle_tire = struct_fields::<AxleTire>();
+    let axle = struct_fields::<AxleParams>();
+    // Outer levels first: a per-axle tire is filled in before its scaling is.
     for (at, fields) in [
         (&["tire"][..], struct_fields::<TireSpec>()),
-        (&["tire", "scaling"][..], struct_fields::<TireScaling>()),
+        (&["tire", "scaling"][..], scaling),
+        (&["tire", "front"][..], axle_tire),
+        (&["tire", "rear"][..], axle_tire),
+        (&["tire", "front", "scaling"][..], scaling),
+        (&["tire", "rear", "scaling"][..], scaling),
+        (&["vehicle", "front"][..], axle),
+        (&["vehicle", "rear"][..], axle),
     ] {
         if let Some(Value::Object(m)) = at.iter().try_fold(&mut t, |v, k| v.get_mut(*k)) {
-            for f in fields {
-                m.entry(f.to_string()).or_insert(Value::Null);
+            for &f in fields {
+                m.entry(f.to_string()).or_insert_with(|| match f {
+                    "front" | "rear" | "scaling" => Value::Object(Default::default()),
+                    "toe_deg" => Value::from(0.0),
+                    _ => Value::Null,
+                });
             }
         }
     }

@@ -95,8 +95,11 @@ pub struct Car {
     pub params: VehicleParams,
     /// Hardpoints and axle of each corner (fl, fr, rl, rr).
     pub corners: [Corner; 4],
-    /// The tire model, the same at every corner (right-hand tires mirrored).
+    /// The front axle's tire model (right-hand tires mirrored); with one tire for the whole
+    /// car, every corner's.
     pub tire: TireModel,
+    /// The rear axle's tire model (the scene's `tire.rear`, or the same as `tire`).
+    pub rear_tire: TireModel,
     /// Rear driveline plus the powertrain shaft and the two free front-wheel shafts.
     pub driveline: Driveline,
     /// Spin shaft of each corner, in corner order (fl, fr, rl = W1, rr = W2).
@@ -117,16 +120,37 @@ pub struct Car {
 
 impl Car {
     /// The car of a vehicle, a driveline (its wheel shafts get the vehicle's wheel inertia) and a
-    /// tire model.
+    /// tire model for all four corners.
     pub fn new(
         params: &VehicleParams,
         driveline: &DrivelineSpec,
         tire: TireModel,
     ) -> Result<Self, ParamError> {
+        let rear = tire.clone();
+        Self::with_axle_tires(params, driveline, [tire, rear])
+    }
+
+    /// The car of a vehicle, a driveline and each axle's tire model (front, rear).
+    pub fn with_axle_tires(
+        params: &VehicleParams,
+        driveline: &DrivelineSpec,
+        [tire, rear_tire]: [TireModel; 2],
+    ) -> Result<Self, ParamError> {
         let mut params = params.clone();
-        // The tire file's own radial stiffness, when it has one, is the tire's.
-        if let Some(cz) = tire.coefficients.vertical_stiffness_npm {
-            params.tire_vertical_stiffness_npm = cz;
+        // A tire file's own radial stiffness, when it has one, is the tire's: with one tire for
+        // both axles in the shared value (as it always was), else in each axle's own.
+        let [cz_front, cz_rear] =
+            [&tire, &rear_tire].map(|t| t.coefficients.vertical_stiffness_npm);
+        if tire.coefficients == rear_tire.coefficients {
+            if let Some(cz) = cz_front {
+                params.tire_vertical_stiffness_npm = cz;
+            }
+        } else {
+            for (axle, cz) in [(&mut params.front, cz_front), (&mut params.rear, cz_rear)] {
+                if cz.is_some() {
+                    axle.tire_vertical_stiffness_npm = cz;
+                }
+            }
         }
         let params = &params;
         let mut driveline = driveline
@@ -147,7 +171,7 @@ impl Car {
         let yaw_control = YawController::for_car(
             &ControlSpec::default(),
             params,
-            &tire.coefficients,
+            [&tire.coefficients, &rear_tire.coefficients],
             &corners,
             &driveline,
         );
@@ -155,6 +179,7 @@ impl Car {
             params: params.clone(),
             corners,
             tire,
+            rear_tire,
             driveline,
             wheel_shafts: [fl, fr, w1, w2],
             wheels,
@@ -170,6 +195,15 @@ impl Car {
         self.yaw_control.spec = spec.clone();
         self.yaw_control.idle();
         self
+    }
+
+    /// The tire model of the wheel at `corner` (fl, fr: the front one; rl, rr: the rear one).
+    pub fn tire_at(&self, corner: usize) -> &TireModel {
+        if corner < 2 {
+            &self.tire
+        } else {
+            &self.rear_tire
+        }
     }
 
     /// Spin speed of the wheel at `corner` (rad/s, corner order fl, fr, rl, rr).

@@ -2,6 +2,7 @@
 //!
 //! Body frame (ISO 8855): x forward, y left, z up, origin at the centre of gravity.
 
+use super::axle::Axle;
 use super::params::VehicleParams;
 
 /// Standard gravity used for the static loads (m/s^2).
@@ -27,7 +28,8 @@ pub struct Corner {
 
 /// Corner layout: front axle `a` ahead of the CG, rear axle `b` behind it; each hardpoint is placed
 /// so that at the static load the spring length and the loaded tire radius put the CG at
-/// `cg_height_m` with the body level. The spring carries the corner's load less its unsprung
+/// `cg_height_m` with the body level, at the axle's own track, spring and tire stiffness
+/// ([`VehicleParams::track_of`] and the like). The spring carries the corner's load less its unsprung
 /// weight; the tire carries all of it (`tire_vertical_stiffness_npm`).
 pub fn corners(p: &VehicleParams) -> [Corner; 4] {
     let a = p.cg_to_front_axle_m;
@@ -35,7 +37,6 @@ pub fn corners(p: &VehicleParams) -> [Corner; 4] {
     let weight = p.mass_kg * GRAVITY_MPS2;
     let front_axle_load = weight * b / p.wheelbase_m;
     let rear_axle_load = weight * a / p.wheelbase_m;
-    let half_track = p.track_m / 2.0;
     let corner = |is_front: bool, side: f64| {
         let load = 0.5
             * if is_front {
@@ -43,10 +44,13 @@ pub fn corners(p: &VehicleParams) -> [Corner; 4] {
             } else {
                 rear_axle_load
             };
-        let axle = if is_front { &p.front } else { &p.rear };
+        let which = Axle::of(is_front);
+        let axle = p.axle(which);
+        let half_track = p.track_of(which) / 2.0;
+        let suspension = p.suspension_of(which);
         let spring_load = load - axle.unsprung_mass_kg * GRAVITY_MPS2;
-        let static_length = p.suspension.free_length_m - spring_load / p.suspension.spring_npm;
-        let loaded_radius = p.wheel_radius_m - load / p.tire_vertical_stiffness_npm;
+        let static_length = suspension.free_length_m - spring_load / suspension.spring_npm;
+        let loaded_radius = p.wheel_radius_m - load / p.tire_vertical_stiffness_of(which);
         let z = loaded_radius + static_length - p.cg_height_m;
         let x = if is_front { a } else { -b };
         Corner {

@@ -8,6 +8,7 @@
 //! what the simulation plugin schedules, in that order.
 
 mod aero;
+mod axle;
 mod body_shell;
 mod car;
 mod command;
@@ -24,12 +25,13 @@ mod systems;
 mod validate;
 mod yaw_control;
 
+pub use axle::{Axle, AxleParams};
 pub use body_shell::{BodyShell, KeepBodyShellsOn, PadOnly, SHELL_GATE_MARGIN_M, gate_body_shells};
 pub use car::{Car, Contact, Wheel, bevy_to_iso, iso_to_bevy};
 pub use command::{CarCommand, DriveCommand};
 pub use driver::{PathPoint, PurePursuit, TargetPath};
 pub use geometry::{CORNER_NAMES, Corner, GRAVITY_MPS2, corners};
-pub use params::{AxleParams, SuspensionParams, VehicleParams};
+pub use params::{SuspensionParams, VehicleParams};
 pub use spawn::{
     BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, CAR_GROUP, PAD_GROUP, TestPad, spawn_car, spawn_pad,
 };

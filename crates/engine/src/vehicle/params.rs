@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::axle::{AxleParams, rear_axle};
+
 /// The car. Axes (body frame and world): x forward, y to the LEFT, z up (ISO 8855). A positive yaw
 /// rate turns the car to the left; W1 is the LEFT rear wheel, W2 the right one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -12,7 +14,8 @@ pub struct VehicleParams {
     pub mass_kg: f64,
     /// Paper: 2.6 m.
     pub wheelbase_m: f64,
-    /// Paper: 1.8 m (front and rear).
+    /// Paper: 1.8 m (front and rear). The track of both axles unless an axle gives its own
+    /// ([`AxleParams::track_m`]).
     pub track_m: f64,
     /// Paper: 310 mm unloaded radius.
     pub wheel_radius_m: f64,
@@ -51,17 +54,22 @@ pub struct VehicleParams {
     pub pitch_inertia_kgm2: f64,
     /// Body yaw inertia about the CG (choice: 1900 kg m^2, yaw k = 1.26 m; see `roll_inertia_kgm2`).
     pub yaw_inertia_kgm2: f64,
-    /// Springs, dampers and travel (the same at every corner; see [`SuspensionParams`]).
+    /// Springs, dampers and travel: the rates of both axles unless an axle gives its own
+    /// ([`AxleParams::spring_npm`], [`AxleParams::damper_nspm`]); see [`SuspensionParams`].
     pub suspension: SuspensionParams,
-    /// Front axle: anti-roll bar, roll centre, roll camber, unsprung mass (see [`AxleParams`]).
+    /// Front axle: anti-roll bar, roll centre, camber, toe, unsprung mass, and its own track,
+    /// spring and damper where they differ from the shared ones (see [`AxleParams`]).
     pub front: AxleParams,
-    /// Rear axle: anti-roll bar, roll centre, roll camber, unsprung mass (see [`AxleParams`]).
+    /// Rear axle, as `front`. A field the scene's `rear: (...)` leaves out takes the REAR's
+    /// documented default ([`AxleParams::rear_default`]), not the front's.
+    #[serde(deserialize_with = "rear_axle")]
     pub rear: AxleParams,
     /// Radial (vertical) stiffness of the tire, used when the .tir file gives no
     /// `VERTICAL_STIFFNESS` (choice: 200 kN/m; passenger-car tires at their normal pressure lie at
     /// about 150-300 kN/m: Pacejka, *Tyre and Vehicle Dynamics*, 2nd ed., ch. 9 and the published
     /// property files, e.g. Chrono's 245/40R18 sedan tire at 281 kN/m). Sets the loaded radius
-    /// `R0 - Fz/cz` and, in series with the spring, the ride rate.
+    /// `R0 - Fz/cz` and, in series with the spring, the ride rate. Both axles' unless an axle
+    /// gives its own ([`AxleParams::tire_vertical_stiffness_npm`]) or its tire file has one.
     pub tire_vertical_stiffness_npm: f64,
     /// Speed controller: drive torque at the propshaft per m/s of speed error (paper: a P controller).
     pub speed_gain_nm_per_mps: f64,
@@ -77,15 +85,15 @@ pub struct VehicleParams {
 }
 
 /// The corner springs and dampers: a linear spring and damper acting along the body's vertical
-/// axis between the body hardpoint and the wheel centre, the same at all four corners (not given
-/// by the paper; the front/rear roll stiffness split is set by the anti-roll bars of
-/// [`AxleParams`]).
+/// axis between the body hardpoint and the wheel centre, the same at all four corners unless an
+/// axle gives its own rates (not given by the paper; the front/rear roll stiffness split is set
+/// by the anti-roll bars of [`AxleParams`]). Free length and travel are always shared.
 ///
 /// Ranges: a mid-size saloon has body ride frequencies of about 1.0-1.5 Hz and damping ratios of
 /// 0.2-0.4 (Gillespie, *Fundamentals of Vehicle Dynamics*, SAE 1992, ch. 5 and 6). With the tire
 /// in series the choices below give 1.15 Hz front, 1.2 Hz rear and a damping ratio of about 0.35
 /// at the default CG.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SuspensionParams {
     /// Spring rate at the wheel (choice: 15 kN/m; range 12-40 kN/m for the ride frequencies
@@ -98,74 +106,6 @@ pub struct SuspensionParams {
     /// Travel from full droop to the bump stop (choice: 0.30 m, so the static state leaves
     /// about 0.1 m of bump travel).
     pub travel_m: f64,
-}
-
-/// What differs between the axles: the anti-roll bar, the roll centre, the camber change with
-/// roll and the unsprung mass (the simple "roll centre and roll stiffness" suspension of
-/// handling models: Milliken and Milliken, *Race Car Vehicle Dynamics*, SAE 1995, ch. 16-18;
-/// Gillespie ch. 7-8; the same level as CarSim's and Chrono::Vehicle's simpler suspensions).
-///
-/// How they enter (see `vehicle::suspension`): the bar adds `anti_roll_bar_npm * (z_this -
-/// z_other)` to a wheel's strut force (z = compression), so an axle's roll stiffness is
-/// `track^2 (spring_npm / 2 + anti_roll_bar_npm)`; a wheel's lateral force reaches the body along
-/// the line from its contact patch to the roll centre, so that part of the load transfer goes
-/// through the links (geometric) and only the moment about the roll axis rolls the body
-/// (elastic); the wheel's inclination to the ground follows the body roll by `roll_camber`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct AxleParams {
-    /// Anti-roll bar rate at the wheel, N per m of left/right compression difference (front
-    /// 10 kN/m, rear 0: with the springs that is 70 % of the roll stiffness at the front, the top
-    /// of the 55-70 % of front-engine saloons tuned to understeer: Milliken ch. 18; calibrated
-    /// within that range together with the CG, see README, "Calibration").
-    pub anti_roll_bar_npm: f64,
-    /// Roll centre height above the ground (front choice 0.08 m, a MacPherson strut, range about
-    /// 0.03-0.15 m; rear 0.12 m, a multi-link axle, range about 0.05-0.20 m: Reimpell, Stoll and
-    /// Betzler, *The Automotive Chassis*, 2nd ed., 2001, sec. 3.5; Milliken ch. 17).
-    pub roll_centre_height_m: f64,
-    /// Roll camber: the change of the wheel's inclination to the ground per unit of body roll, in
-    /// the direction the body rolls (1 = the wheel leans with the body, 0 = it stays upright as on
-    /// a beam axle). Front choice 0.8 (a MacPherson strut recovers little camber), rear 0.6;
-    /// independent passenger-car suspensions lie at about 0.5-0.9 (Gillespie ch. 8, "roll camber").
-    pub roll_camber: f64,
-    /// Static camber (deg, negative = the wheel top leans in, SAE usage; choice -0.5 front, -1.0
-    /// rear; range about -2.0 to 0 for road cars: Reimpell sec. 3.4).
-    pub static_camber_deg: f64,
-    /// Unsprung mass per corner: wheel, tire, brake, hub and part of the links (front choice
-    /// 40 kg, rear 45 kg; mid-size saloons carry about 30-55 kg per corner: Gillespie ch. 5). Its
-    /// weight reaches the tire without passing the spring; the rapier body carries the whole
-    /// mass, since the wheels move with it in the ground plane.
-    pub unsprung_mass_kg: f64,
-}
-
-impl AxleParams {
-    /// The front axle's choices (see the field docs).
-    pub fn front_default() -> Self {
-        Self {
-            anti_roll_bar_npm: 10_000.0,
-            roll_centre_height_m: 0.08,
-            roll_camber: 0.8,
-            static_camber_deg: -0.5,
-            unsprung_mass_kg: 40.0,
-        }
-    }
-
-    /// The rear axle's choices (see the field docs).
-    pub fn rear_default() -> Self {
-        Self {
-            anti_roll_bar_npm: 0.0,
-            roll_centre_height_m: 0.12,
-            roll_camber: 0.6,
-            static_camber_deg: -1.0,
-            unsprung_mass_kg: 45.0,
-        }
-    }
-}
-
-impl Default for AxleParams {
-    fn default() -> Self {
-        Self::front_default()
-    }
 }
 
 impl Default for SuspensionParams {

@@ -22,8 +22,9 @@ pub fn ackermann_angles_rad(delta_rad: f64, wheelbase_m: f64, track_m: f64) -> (
 /// arctangents and four sine-cosine pairs once instead of every tick, with the same numbers.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SteerGeometry {
-    /// The bits of (mean steer in degrees, wheelbase, track) it was worked out for.
-    key: Option<[u64; 3]>,
+    /// The bits of (mean steer in degrees, wheelbase, track, front and rear toe) it was worked
+    /// out for.
+    key: Option<[u64; 5]>,
     angles_rad: [f64; 4],
     headings: [DVec3; 4],
 }
@@ -33,14 +34,38 @@ impl SteerGeometry {
     /// left) on a car of `wheelbase_m` and `track_m`: [`ackermann_angles_rad`] at the front,
     /// straight at the rear. Worked out again only when an input differs in any bit.
     pub fn at(&mut self, steer_deg: f64, wheelbase_m: f64, track_m: f64) -> ([f64; 4], [DVec3; 4]) {
+        self.at_with_toe(steer_deg, wheelbase_m, track_m, [0.0; 2])
+    }
+
+    /// [`SteerGeometry::at`] with each axle's static toe (deg, front and rear; positive = toe-in,
+    /// see `AxleParams::toe_deg`) on top: the left wheel of an axle turned by `-toe`, the right
+    /// one by `+toe` (ISO 8855: a positive angle turns left). A toe of 0 adds nothing, to the
+    /// bit.
+    pub fn at_with_toe(
+        &mut self,
+        steer_deg: f64,
+        wheelbase_m: f64,
+        track_m: f64,
+        toe_deg: [f64; 2],
+    ) -> ([f64; 4], [DVec3; 4]) {
         let key = [
             steer_deg.to_bits(),
             wheelbase_m.to_bits(),
             track_m.to_bits(),
+            toe_deg[0].to_bits(),
+            toe_deg[1].to_bits(),
         ];
         if self.key != Some(key) {
             let (left, right) = ackermann_angles_rad(steer_deg.to_radians(), wheelbase_m, track_m);
             self.angles_rad = [left, right, 0.0, 0.0];
+            for (k, a) in self.angles_rad.iter_mut().enumerate() {
+                let toe = toe_deg[k / 2];
+                // Skipped at 0, so an axle without toe keeps its angle's bits (even -0.0).
+                if toe != 0.0 {
+                    let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+                    *a -= side * toe.to_radians();
+                }
+            }
             self.headings = self
                 .angles_rad
                 .map(|a| DQuat::from_rotation_y(a) * DVec3::X);
@@ -89,6 +114,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Toe-in turns each wheel towards the centre line: the left one right (negative), the
+    /// right one left, by the toe, front and rear alike.
+    #[test]
+    fn toe_in_turns_both_wheels_of_an_axle_inward() {
+        let mut g = SteerGeometry::default();
+        let (plain, _) = SteerGeometry::default().at(2.0, 2.6, 1.6);
+        let (toed, headings) = g.at_with_toe(2.0, 2.6, 1.6, [0.2, -0.1]);
+        let (f, r) = (0.2f64.to_radians(), 0.1f64.to_radians());
+        let want = [plain[0] - f, plain[1] + f, r, -r];
+        for k in 0..4 {
+            assert!((toed[k] - want[k]).abs() < 1e-15, "{k}: {toed:?}");
+            // the heading is the angle's, about Bevy's y (up): +angle points left (-z)
+            assert!((headings[k].z + toed[k].sin()).abs() < 1e-12);
+        }
+        let (zero, _) = g.at_with_toe(2.0, 2.6, 1.6, [0.0; 2]);
+        assert_eq!(zero.map(f64::to_bits), plain.map(f64::to_bits));
     }
 
     #[test]

@@ -7,6 +7,7 @@ use bevy_rapier3d::parry::query::RayIntersection;
 use bevy_rapier3d::prelude::*;
 
 use super::aero::drag_force_n;
+use super::axle::Axle;
 use super::car::{Car, Contact, iso_to_bevy};
 use super::command::{CarCommand, DriveCommand};
 use super::controller::drive_torque_nm;
@@ -95,7 +96,8 @@ fn car_rays(
         .map(|w| compression_m(&p.suspension, w.spring_length_m));
     for (k, ((wheel, hp), hit)) in car.wheels.iter_mut().zip(hardpoints).zip(hits).enumerate() {
         let corner = &car.corners[k];
-        let axle = if corner.is_front { &p.front } else { &p.rear };
+        let which = Axle::of(corner.is_front);
+        let axle = p.axle(which);
         let ground = hit
             .map(|h| (h, dvec(h.normal).normalize_or(DVec3::Y)))
             .filter(|(h, n)| {
@@ -107,17 +109,17 @@ fn car_rays(
                 wheel.forces.fy_n,
                 corner.side,
                 axle.roll_centre_height_m,
-                p.track_m,
+                p.track_of(which),
             );
         let state = solve_corner(
-            &p.suspension,
+            &p.suspension_of(which),
             &CornerInput {
                 ray_to_ground_m: ground.map(|(h, _)| f64::from(h.time_of_impact)),
                 cos_tilt,
                 old_length_m: wheel.spring_length_m,
                 other_compression_m: old_compression[k ^ 1],
                 anti_roll_bar_npm: axle.anti_roll_bar_npm,
-                tire_stiffness_npm: p.tire_vertical_stiffness_npm,
+                tire_stiffness_npm: p.tire_vertical_stiffness_of(which),
                 unloaded_radius_m: p.wheel_radius_m,
                 direct_load_n,
                 dt_s: dt,
@@ -260,10 +262,11 @@ pub fn tires_and_driveline_step(
         (None, Some(f)) => f.clamp(-1.0, 1.0) * p.max_drive_torque_nm,
         (None, None) => drive_torque_nm(p, command.target_speed_kmh / 3.6, forward_speed),
     };
-    let (wheelbase_m, track_m) = (p.wheelbase_m, p.track_m);
-    let (steer, headings) = car
-        .steer_geometry
-        .at(command.steer_deg, wheelbase_m, track_m);
+    let (wheelbase_m, track_m) = (p.wheelbase_m, p.track_of(Axle::Front));
+    let toe_deg = [p.front.toe_deg, p.rear.toe_deg];
+    let (steer, headings) =
+        car.steer_geometry
+            .at_with_toe(command.steer_deg, wheelbase_m, track_m, toe_deg);
 
     let n_shafts = car.driveline.network.shaft_count();
     loads.clear();
@@ -302,8 +305,9 @@ pub fn tires_and_driveline_step(
         };
         // Prepared straight into its slot, part by part: a prepared contact is a few hundred
         // bytes, and moving a returned one there was a memcpy per wheel and tick.
-        car.tire
-            .prepare_into(&wheel.tire_state, &input, dt, &mut contacts[k]);
+        // Each axle's own tire (`Car::tire_at`, borrowed field by field beside the wheel).
+        let tire = if k < 2 { &car.tire } else { &car.rear_tire };
+        tire.prepare_into(&wheel.tire_state, &input, dt, &mut contacts[k]);
         prepared[k] = Some(input);
         let contact = &contacts[k];
         // Only the longitudinal force and its slope enter the driveline (the mirror changes

@@ -3,7 +3,8 @@
 //! An error names the field below the vehicle (`mass_kg`, `front.anti_roll_bar_npm`); the scene's
 //! validation puts it below `vehicle.` and at its line and column.
 
-use super::params::{AxleParams, SuspensionParams, VehicleParams};
+use super::axle::AxleParams;
+use super::params::{SuspensionParams, VehicleParams};
 use crate::driveline::{ParamError, non_negative, positive};
 
 /// The heaviest vehicle a scene may be (kg): 60 t, above the 44 t a five-axle road train may
@@ -19,6 +20,11 @@ pub const MAX_WHEEL_RADIUS_M: f64 = 1.0;
 /// The largest wheel or powertrain inertia (kg m^2): 100; a truck wheel with its tire is about
 /// 15 (m r^2 / 2 with 100 kg at 0.54 m), a passenger car's 0.3-1.
 pub const MAX_SHAFT_INERTIA_KGM2: f64 = 100.0;
+/// The largest static toe angle per wheel (deg), either sign: 2; road cars are aligned within
+/// about -0.2..+0.3 deg per wheel (Reimpell, Stoll and Betzler, *The Automotive Chassis*, 2nd
+/// ed., 2001, ch. 3, "toe-in"), so 2 deg is room for a study of a badly misaligned axle, short of
+/// where a wheel would scrub at every speed.
+pub const MAX_TOE_DEG: f64 = 2.0;
 /// The largest body radius of gyration sqrt(I / m) (m): 10; a car's are 0.6-1.3 m (see
 /// `VehicleParams::roll_inertia_kgm2`), a 12 m bus's yaw about 3.5 m (a uniform 12 m x 2.5 m
 /// slab: sqrt((12^2 + 2.5^2) / 12)).
@@ -31,6 +37,20 @@ pub(crate) fn range(field: &str, v: f64, ok: bool, allowed: &str) -> Result<(), 
     } else {
         Err(ParamError::new(field, v, allowed))
     }
+}
+
+/// A track (the vehicle's or an axle's own): 0 < value <= [`MAX_TRACK_M`].
+fn track(name: &str, x: f64) -> Result<(), ParamError> {
+    positive(name, x)?;
+    range(
+        name,
+        x,
+        x > 0.0 && x <= MAX_TRACK_M,
+        &format!(
+            "0 < value <= {MAX_TRACK_M} m (a road vehicle is at most 2.55 m wide: EU Directive \
+             96/53/EC limits)"
+        ),
+    )
 }
 
 impl VehicleParams {
@@ -73,12 +93,6 @@ impl VehicleParams {
                 "a rigid vehicle is at most 12 m long",
             ),
             (
-                field!(self.track_m),
-                MAX_TRACK_M,
-                "m",
-                "a road vehicle is at most 2.55 m wide",
-            ),
-            (
                 field!(self.wheel_radius_m),
                 MAX_WHEEL_RADIUS_M,
                 "m",
@@ -104,6 +118,8 @@ impl VehicleParams {
                 &format!("0 < value <= {max} {unit} ({why}: EU Directive 96/53/EC limits)"),
             )?;
         }
+        let (name, &x) = field!(self.track_m);
+        track(name, x)?;
         for (name, &x) in [
             field!(self.roll_inertia_kgm2),
             field!(self.pitch_inertia_kgm2),
@@ -143,7 +159,7 @@ impl VehicleParams {
         let (name, &x) = field!(self.tire_vertical_stiffness_npm);
         positive(name, x)?;
         for (name, axle) in [field!(self.front), field!(self.rear)] {
-            self.axle(axle).map_err(|e| e.under(name))?;
+            self.check_axle(axle).map_err(|e| e.under(name))?;
         }
         let (name, &x) = field!(self.steering_ratio);
         range(
@@ -155,8 +171,33 @@ impl VehicleParams {
     }
 
     /// One axle's parameters (its field names below the axle): the roll centre is bounded by this
-    /// car's CG height, the unsprung mass by its corner's share of the mass.
-    fn axle(&self, a: &AxleParams) -> Result<(), ParamError> {
+    /// car's CG height, the unsprung mass by its corner's share of the mass, the toe by
+    /// [`MAX_TOE_DEG`]; an axle's own track, spring, damper and tire stiffness by the same rules
+    /// as the vehicle's shared ones.
+    fn check_axle(&self, a: &AxleParams) -> Result<(), ParamError> {
+        if let (name, &Some(x)) = field!(a.track_m) {
+            track(name, x)?;
+        }
+        // The same rules as the shared rates (`SuspensionParams::validate`, `positive` on
+        // `tire_vertical_stiffness_npm`).
+        if let (name, &Some(x)) = field!(a.spring_npm) {
+            positive(name, x)?;
+        }
+        if let (name, &Some(x)) = field!(a.damper_nspm) {
+            positive(name, x)?;
+        }
+        if let (name, &Some(x)) = field!(a.tire_vertical_stiffness_npm) {
+            positive(name, x)?;
+        }
+        let (name, &x) = field!(a.toe_deg);
+        range(
+            name,
+            x,
+            (-MAX_TOE_DEG..=MAX_TOE_DEG).contains(&x),
+            &format!(
+                "-{MAX_TOE_DEG} <= toe_deg <= {MAX_TOE_DEG} degrees per wheel, positive = toe-in                  (road cars are aligned within about -0.2..+0.3)"
+            ),
+        )?;
         let (name, &x) = field!(a.anti_roll_bar_npm);
         range(name, x, x >= 0.0, "a bar rate >= 0 N/m (0: no bar)")?;
         let (name, &x) = field!(a.roll_centre_height_m);

@@ -35,6 +35,7 @@ pub use reference::{
 };
 pub use spec::{ControlMode, ControlSpec, ControlSpecError};
 
+use super::axle::Axle;
 use super::geometry::Corner;
 use super::params::VehicleParams;
 use crate::driveline::Driveline;
@@ -124,7 +125,7 @@ pub struct YawController {
     pub model: SingleTrack,
     /// The tire's nominal friction coefficient (mean |mu_y| at the static corner loads).
     pub nominal_mu: f64,
-    /// Track (m), for the allocator.
+    /// The rear (driven) axle's track (m), for the allocator.
     pub track_m: f64,
     /// The fitted driveline's authority; `None` for SA and OD.
     pub authority: Option<Authority>,
@@ -133,27 +134,28 @@ pub struct YawController {
 }
 
 impl YawController {
-    /// The controller of a car: its single-track model from the vehicle parameters and the tire's
-    /// cornering stiffness at the static corner loads (both tires of an axle), the tire's
-    /// nominal friction, the driveline's authority.
+    /// The controller of a car: its single-track model from the vehicle parameters and each
+    /// axle's tire's (front, rear) cornering stiffness at the static corner loads (both tires of
+    /// an axle), the tires' nominal friction, the driveline's authority at the rear track.
     pub fn for_car(
         spec: &ControlSpec,
         params: &VehicleParams,
-        tire: &MfCoefficients,
+        [front_tire, rear_tire]: [&MfCoefficients; 2],
         corners: &[Corner; 4],
         driveline: &Driveline,
     ) -> Self {
+        let tire_of = |c: &Corner| if c.is_front { front_tire } else { rear_tire };
         let axle_stiffness = |front: bool| -> f64 {
             corners
                 .iter()
                 .filter(|c| c.is_front == front)
-                .map(|c| cornering_stiffness_n_per_rad(tire, c.static_load_n).abs())
+                .map(|c| cornering_stiffness_n_per_rad(tire_of(c), c.static_load_n).abs())
                 .sum()
         };
         let nominal_mu = corners
             .iter()
             .map(|c| {
-                combined_forces(tire, c.static_load_n, 0.0, 0.0, 0.0)
+                combined_forces(tire_of(c), c.static_load_n, 0.0, 0.0, 0.0)
                     .mu_y
                     .abs()
             })
@@ -169,7 +171,7 @@ impl YawController {
                 rear_cornering_stiffness_n_per_rad: axle_stiffness(false),
             },
             nominal_mu,
-            track_m: params.track_m,
+            track_m: params.track_of(Axle::Rear),
             authority: Authority::of(driveline),
             state: ControlState::default(),
         }

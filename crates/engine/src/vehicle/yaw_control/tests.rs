@@ -151,7 +151,7 @@ fn controller(kind: DrivelineKind) -> YawController {
     YawController::for_car(
         &spec,
         &params,
-        &MfCoefficients::default(),
+        [&MfCoefficients::default(); 2],
         &corners(&params),
         &d,
     )
