@@ -248,7 +248,17 @@ pub(crate) struct PaperArgs {
 pub(crate) struct TireArgs {
     /// An MF-Tyre property file (.tir); none shows the built-in 205/60R15 with the scaling
     /// factors a scene without a tire file uses.
+    #[arg(conflicts_with = "scene")]
     pub(crate) file: Option<PathBuf>,
+    /// Show the tire a scene puts on its car instead: its file (or the built-in set) with the
+    /// scene's `tire.scaling` applied (and `cornering_stiffness_scale`, the old form), as the run
+    /// uses it; the output names the factors applied.
+    #[arg(long)]
+    pub(crate) scene: Option<PathBuf>,
+    /// With `--scene`: the axle whose tire to show, `front` (default) or `rear` (they differ
+    /// where the scene gives `tire.front` or `tire.rear`).
+    #[arg(long, requires = "scene")]
+    pub(crate) axle: Option<crate::vehicle::Axle>,
     /// A wheel load in newtons (repeatable); default 0.5, 1, 1.5 and 2 times FNOMIN.
     #[arg(long = "load", allow_negative_numbers = true)]
     pub(crate) loads: Vec<f64>,

@@ -23,17 +23,31 @@ pub(super) fn load_scenes(paths: &[PathBuf]) -> Result<Vec<Scene>, Exit> {
     Ok(scenes)
 }
 
-/// The tire-fit warnings of a scene, each naming the tire ([`crate::scene::tire_fit_warnings`]).
+/// The tire-fit warnings of a scene, each naming the tire ([`crate::scene::tire_fit_warnings`]);
+/// with a tire per axle, each axle's tire on its own corners, naming the axle too.
 fn tire_warnings(scene: &Scene) -> Vec<String> {
-    // load_scene has read the tire already; a tire that fails here fails the run with its error.
-    let Ok(c) = scene.tire.coefficients() else {
-        return Vec::new();
-    };
-    let tire = scene.tire.file.as_deref().unwrap_or("(built-in)");
-    crate::scene::tire_fit_warnings(&c, &scene.vehicle)
-        .iter()
-        .map(|w| format!("tire {tire}: {w}"))
-        .collect()
+    if !scene.tire.is_per_axle() {
+        // load_scene has read the tire already; a tire that fails here fails the run with its
+        // error.
+        let Ok(c) = scene.tire.coefficients() else {
+            return Vec::new();
+        };
+        let tire = scene.tire.file.as_deref().unwrap_or("(built-in)");
+        return crate::scene::tire_fit_warnings(&c, &scene.vehicle)
+            .iter()
+            .map(|w| format!("tire {tire}: {w}"))
+            .collect();
+    }
+    let mut out = Vec::new();
+    for axle in crate::vehicle::Axle::BOTH {
+        let spec = scene.tire.for_axle(axle);
+        let Ok(c) = spec.coefficients() else { continue };
+        let tire = spec.file.as_deref().unwrap_or("(built-in)");
+        for w in crate::scene::axle_tire_fit_warnings(&c, &scene.vehicle, axle) {
+            out.push(format!("{axle} tire {tire}: {w}"));
+        }
+    }
+    out
 }
 
 /// Runs scenes on all cores (one App per worker), with a progress bar per long run; the results

@@ -1,6 +1,7 @@
-//! `tvdsim tire [FILE.tir] [--load N]... [--json] [--out DIR]`: the characteristic curves of a
-//! tire (the built-in set, or a property file), as CSV and PNG in `--out`, and with `--json` one
-//! object on stdout. The curves are [`crate::tire::tire_curves`], at zero camber.
+//! `tvdsim tire [FILE.tir | --scene SCENE [--axle front|rear]] [--load N]... [--json] [--out
+//! DIR]`: the characteristic curves of a tire (the built-in set, a property file, or the tire a
+//! scene puts on one axle, with the scene's scaling factors), as CSV and PNG in `--out`, and with
+//! `--json` one object on stdout. The curves are [`crate::tire::tire_curves`], at zero camber.
 
 use std::path::{Path, PathBuf};
 
@@ -11,6 +12,7 @@ use super::args::TireArgs;
 use super::output::{print_json, write_atomic};
 use crate::export::plot::{Panel, Series, save_panels};
 use crate::tire::{MfCoefficients, TireCurves, default_loads_n, nominal_load_n};
+use crate::vehicle::Axle;
 
 /// Largest load accepted by `--load`, as a multiple of the tire's nominal load: MF fits are made
 /// up to about 2-3 FNOMIN (the `FZMAX` of the PAC2002 files at hand), and beyond 5 FNOMIN the
@@ -40,6 +42,51 @@ fn load_tire(file: Option<&Path>) -> Result<(String, MfCoefficients), Exit> {
             Ok((name, c))
         }
     }
+}
+
+/// What the scene multiplied onto its tire's own factors: (`.tir` key, factor), the old
+/// `cornering_stiffness_scale` as `LKY` first where the scene has it.
+type AppliedScaling = Vec<(String, f64)>;
+
+/// The tire a scene puts on `axle`: its name (`<tire>_<scene>_<axle>`), its coefficients as the
+/// run uses them ([`crate::scene::TireSpec::coefficients`] of the axle's spec) and the factors
+/// the scene applied. A scene that does not load is bad input (exit 2, the loader's
+/// file:line:column).
+fn scene_tire(path: &Path, axle: Axle) -> Result<(String, MfCoefficients, AppliedScaling), Exit> {
+    let scene = crate::scene::load_scene(path).map_err(|e| Exit::Usage(e.to_string()))?;
+    let spec = scene.tire.for_axle(axle);
+    let c = spec
+        .coefficients()
+        .map_err(|e| Exit::Usage(format!("{}: tire: {e}", path.display())))?;
+    let tire = spec.file.as_deref().map_or(BUILT_IN_NAME.to_string(), |f| {
+        Path::new(f)
+            .file_stem()
+            .map_or_else(|| "tire".to_string(), |s| s.to_string_lossy().into_owned())
+    });
+    let name = crate::files::safe_file_stem(&format!("{tire}_{}_{axle}", scene.name));
+    let mut applied: AppliedScaling = Vec::new();
+    if let Some(x) = spec.cornering_stiffness_scale {
+        applied.push(("LKY (cornering_stiffness_scale)".to_string(), x));
+    }
+    applied.extend(
+        spec.scaling
+            .factors()
+            .into_iter()
+            .filter_map(|(key, x)| x.map(|x| (key.to_string(), x))),
+    );
+    Ok((name, c, applied))
+}
+
+/// The applied factors as one line: `LMUY x 0.8, LKY x 1.1`, or that there are none.
+fn applied_text(applied: &AppliedScaling) -> String {
+    if applied.is_empty() {
+        return "none (the tire's own factors)".to_string();
+    }
+    applied
+        .iter()
+        .map(|(k, x)| format!("{k} x {x}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The loads to evaluate: the `--load` values, checked, or the default fractions of FNOMIN.
@@ -73,8 +120,27 @@ fn pairs(points: &[(f64, f64)]) -> serde_json::Value {
     points.iter().map(|&(x, y)| json!([x, y])).collect()
 }
 
-/// The `--json` object.
-fn to_json(name: &str, c: &MfCoefficients, t: &TireCurves) -> serde_json::Value {
+/// The `--json` object; with `--scene`, also the scene, the axle and the factors it applied
+/// (`scaling` is always the factors the curves were drawn with).
+fn to_json(
+    name: &str,
+    c: &MfCoefficients,
+    t: &TireCurves,
+    from_scene: Option<(&Path, Axle, &AppliedScaling)>,
+) -> serde_json::Value {
+    let mut v = plain_json(name, c, t);
+    if let (Some((path, axle, applied)), Some(m)) = (from_scene, v.as_object_mut()) {
+        m.insert("scene".into(), json!(path.display().to_string()));
+        m.insert("axle".into(), json!(axle.name()));
+        m.insert(
+            "scene_scaling".into(),
+            applied.iter().map(|(k, x)| (k.clone(), json!(x))).collect(),
+        );
+    }
+    v
+}
+
+fn plain_json(name: &str, c: &MfCoefficients, t: &TireCurves) -> serde_json::Value {
     json!({
         "tire": name,
         "curves": t.curves.iter().map(|lc| json!({
@@ -208,7 +274,22 @@ fn write_png(path: &Path, name: &str, t: &TireCurves) -> Result<(), Exit> {
 
 /// Runs `tvdsim tire`.
 pub(super) fn run(args: &TireArgs) -> Result<(), Exit> {
-    let (name, c) = load_tire(args.file.as_deref())?;
+    let axle = args.axle.unwrap_or(Axle::Front);
+    let (name, c, applied) = match &args.scene {
+        Some(scene) => {
+            let (name, c, applied) = scene_tire(scene, axle)?;
+            (name, c, Some(applied))
+        }
+        None => {
+            let (name, c) = load_tire(args.file.as_deref())?;
+            (name, c, None)
+        }
+    };
+    let from_scene = args
+        .scene
+        .as_deref()
+        .zip(applied.as_ref())
+        .map(|(p, a)| (p, axle, a));
     let loads = loads(args, &c)?;
     let curves = crate::tire::tire_curves(&c, &loads);
     let dir = args
@@ -232,9 +313,16 @@ pub(super) fn run(args: &TireArgs) -> Result<(), Exit> {
         eprintln!("{verb} {}", f.display());
     }
     if args.json {
-        print_json(&to_json(&name, &c, &curves))?;
+        print_json(&to_json(&name, &c, &curves, from_scene))?;
     } else {
         println!("{name}: MF 5.2, FNOMIN {} N", c.fnomin_n);
+        if let Some((path, axle, applied)) = from_scene {
+            println!(
+                "scaling from scene {} ({axle} axle): {}",
+                path.display(),
+                applied_text(applied)
+            );
+        }
         println!(
             "{:>10}  {:>14}  {:>10}  {:>10}",
             "Fz, N", "C, N/rad", "max Fy, N", "max Fx, N"

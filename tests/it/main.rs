@@ -5,6 +5,7 @@
 
 mod common;
 
+mod axles;
 mod bad_input;
 mod cli;
 mod maneuvers;

@@ -44,7 +44,7 @@ pub use schema::{
 };
 pub use tire::{
     AxleTire, BUILTIN_LKY, NOMINAL_LOAD_BAND, RADIUS_TOLERANCE, TireFitWarning, TireScaling,
-    builtin_tire, tire_fit_warnings,
+    axle_tire_fit_warnings, builtin_tire, tire_fit_warnings,
 };
 pub use validate::{
     FieldError, MAX_ACTUATOR_FORCE_N, MAX_DURATION_S, MAX_LAUNCH_S, MAX_STEER_DEG, MAX_STEP_S,

@@ -91,6 +91,11 @@ macro_rules! scaling {
                 )*
             }
 
+            /// Every factor by its `.tir` key, with its value (`None`: left out, i.e. 1).
+            pub fn factors(&self) -> Vec<(&'static str, Option<f64>)> {
+                vec![$(($key, self.$field),)*]
+            }
+
             /// Every factor: (scene field name, `.tir` key, value, allowed range).
             pub(super) fn entries(&self) -> Vec<FactorEntry> {
                 vec![$((stringify!($field), $key, self.$field, FactorRange::$range),)*]
@@ -358,6 +363,20 @@ impl fmt::Display for TireFitWarning {
 /// ([`corners`]`(v)[k].static_load_n`) outside the file's `VERTICAL_FORCE_RANGE`, or outside
 /// [`NOMINAL_LOAD_BAND`] times its nominal load.
 pub fn tire_fit_warnings(c: &MfCoefficients, v: &VehicleParams) -> Vec<TireFitWarning> {
+    fit_warnings(c, v, None)
+}
+
+/// [`tire_fit_warnings`] of the tire of one axle, on that axle's corners only.
+pub fn axle_tire_fit_warnings(
+    c: &MfCoefficients,
+    v: &VehicleParams,
+    axle: Axle,
+) -> Vec<TireFitWarning> {
+    fit_warnings(c, v, Some(axle))
+}
+
+/// The warnings of tire `c` on the corners of `axle` (`None`: all four).
+fn fit_warnings(c: &MfCoefficients, v: &VehicleParams, axle: Option<Axle>) -> Vec<TireFitWarning> {
     let mut out = Vec::new();
     let (tire_m, car_m) = (c.unloaded_radius_m, v.wheel_radius_m);
     if (tire_m - car_m).abs() > RADIUS_TOLERANCE * car_m {
@@ -366,6 +385,9 @@ pub fn tire_fit_warnings(c: &MfCoefficients, v: &VehicleParams) -> Vec<TireFitWa
     // Corners with the same static load are named together (the car is symmetric at rest).
     let mut loads: Vec<(f64, Vec<&str>)> = Vec::new();
     for (corner, name) in corners(v).iter().zip(CORNER_NAMES) {
+        if axle.is_some_and(|a| a != Axle::of(corner.is_front)) {
+            continue;
+        }
         match loads.iter_mut().find(|(l, _)| *l == corner.static_load_n) {
             Some((_, names)) => names.push(name),
             None => loads.push((corner.static_load_n, vec![name])),

@@ -10,7 +10,7 @@ use super::source::maneuver_command;
 use super::telemetry::Sample;
 use crate::scene::{CarOutline, Course, ManeuverKind, Scene, launch_speed_kmh};
 use crate::vehicle::{
-    BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, DriveCommand, PurePursuit, TargetPath,
+    Axle, BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, DriveCommand, PurePursuit, TargetPath,
 };
 
 /// Tire section width used for the car's width when the tire set gives none (m; the paper's
@@ -57,12 +57,13 @@ impl ManeuverTrace {
     /// The trace of a new run: the kind's path and course laid out for this car.
     pub fn for_run(scene: &Scene, car: &Car) -> Self {
         let p = &car.params;
-        let tire_width = car
-            .tire
-            .coefficients
-            .width_m
-            .unwrap_or(FALLBACK_TIRE_WIDTH_M);
-        let width = p.track_m + tire_width;
+        // The wider axle over its tires.
+        let width = [(Axle::Front, &car.tire), (Axle::Rear, &car.rear_tire)]
+            .map(|(axle, tire)| {
+                p.track_of(axle) + tire.coefficients.width_m.unwrap_or(FALLBACK_TIRE_WIDTH_M)
+            })
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
         let outline = CarOutline {
             front_m: f64::from(BODY_HALF_EXTENTS.x + BODY_CENTRE_FROM_CG.x)
                 .max(p.cg_to_front_axle_m + p.wheel_radius_m),

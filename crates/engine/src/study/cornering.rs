@@ -23,6 +23,7 @@ use crate::analysis::{RunResult, steady_part};
 use crate::driveline::{DrivelineKind, actuator_transfer};
 use crate::export::plot::{Panel, save_panels};
 use crate::scene::{Outcome, Scene, Schedule};
+use crate::vehicle::Axle;
 
 /// Long enough for every car to settle on its circle (the SA and OD scenes' own duration).
 pub const DURATION_S: f64 = 20.0;
@@ -86,7 +87,7 @@ pub fn rear_yaw_moment_nm(r: &RunResult) -> Option<f64> {
     if steady.is_empty() || r.summary.outcome != Outcome::Circle {
         return None;
     }
-    let half_track = 0.5 * r.scene.vehicle.track_m;
+    let half_track = 0.5 * r.scene.vehicle.track_of(Axle::Rear);
     let sum: f64 = steady
         .iter()
         .map(|s| (s.wheels[3].fx_n - s.wheels[2].fx_n) * half_track)

@@ -8,6 +8,7 @@ use crate::analysis::RunResult;
 use crate::driveline::DrivelineKind;
 use crate::export::plot::{Panel, Series, save_panels};
 use crate::sim::Sample;
+use crate::vehicle::Axle;
 
 /// The comparison's length: the first 10 s of the SA and OD scenes (the steer comes on at 0.2 s).
 pub const DURATION_S: f64 = 10.0;
@@ -30,7 +31,7 @@ fn rear_tire_xy(r: &RunResult, s: &Sample, side: f64) -> (f64, f64) {
     let v = &r.scene.vehicle;
     let b = v.wheelbase_m - v.cg_to_front_axle_m;
     let (sin, cos) = s.heading_deg.to_radians().sin_cos();
-    let (dx, dy) = (-b, side * v.track_m / 2.0);
+    let (dx, dy) = (-b, side * v.track_of(Axle::Rear) / 2.0);
     (s.x_m + cos * dx - sin * dy, s.y_m + sin * dx + cos * dy)
 }
 

@@ -5,6 +5,7 @@
 mod alloc_count;
 mod common;
 
+mod axles;
 mod batch;
 mod driveline_run;
 mod fuzz;
