@@ -44,8 +44,9 @@ fn car_shape(scene: &Scene) -> CarShape {
     CarShape {
         wheel_centres_m: std::array::from_fn(|k| {
             let h = corners[k].hardpoint_m;
+            let axle = crate::vehicle::Axle::of(corners[k].is_front);
             let loaded =
-                p.wheel_radius_m - corners[k].static_load_n / p.tire_vertical_stiffness_npm;
+                p.wheel_radius_m - corners[k].static_load_n / p.tire_vertical_stiffness_of(axle);
             [h[0], h[1], loaded - p.cg_height_m]
         }),
         wheel_radius_m: p.wheel_radius_m,
@@ -69,8 +70,11 @@ fn mode(s: SlipState) -> ActuatorMode {
 /// One sample as the export's tick: the same fields, the same units.
 fn tick(scene: &Scene, s: &Sample) -> Tick {
     let p = &scene.vehicle;
-    let (steer_l, steer_r) =
-        ackermann_angles_rad(s.command.steer_deg.to_radians(), p.wheelbase_m, p.track_m);
+    let (steer_l, steer_r) = ackermann_angles_rad(
+        s.command.steer_deg.to_radians(),
+        p.wheelbase_m,
+        p.track_of(crate::vehicle::Axle::Front),
+    );
     Tick {
         body: BodyState {
             t_s: s.t_s,

@@ -10,7 +10,7 @@ use bevy::asset::RenderAssetUsages;
 use bevy::mesh::PrimitiveTopology;
 use bevy::prelude::*;
 
-use crate::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, VehicleParams};
+use crate::vehicle::{Axle, BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, VehicleParams};
 
 /// Body paint, linear RGBA (the red the window test looks for).
 pub const PAINT: [f32; 4] = [0.55, 0.012, 0.015, 1.0];
@@ -76,7 +76,8 @@ impl BodyDims {
             rear_axle_x: a - p.wheelbase_m as f32,
             bottom_y: BODY_CENTRE_FROM_CG.y - BODY_HALF_EXTENTS.y,
             roof_y: BODY_CENTRE_FROM_CG.y + BODY_HALF_EXTENTS.y,
-            half_width: 0.5 * p.track_m as f32 + 0.02,
+            // the wider axle's
+            half_width: 0.5 * p.track_of(Axle::Front).max(p.track_of(Axle::Rear)) as f32 + 0.02,
             wheel_centre_y: p.wheel_radius_m as f32 - cg,
             wheel_radius: p.wheel_radius_m as f32,
         }

@@ -2,7 +2,7 @@
 //! envelope, body), taken once from the scene and the car as built.
 
 use tvdsim_engine::scene::Scene;
-use tvdsim_engine::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, YawController};
+use tvdsim_engine::vehicle::{Axle, BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, Car, YawController};
 
 /// The car's facts the fast path and the environments need, from the scene and the car as built.
 #[derive(Debug, Clone)]
@@ -46,7 +46,7 @@ impl Facts {
         // uses the radius of the moment; this is the scale an action of 1 asks for).
         let rear_radius_m = car.corners[2..]
             .iter()
-            .map(|c| p.wheel_radius_m - c.static_load_n / p.tire_vertical_stiffness_npm)
+            .map(|c| p.wheel_radius_m - c.static_load_n / p.tire_vertical_stiffness_of(Axle::Rear))
             .sum::<f64>()
             / 2.0;
         let max_force = yc.spec.max_actuator_force_n;
@@ -60,7 +60,11 @@ impl Facts {
             }
             None => [0.0, 0.0],
         };
-        let width = p.track_m + car.tire.coefficients.width_m.unwrap_or(0.21);
+        // The wider axle over its tires.
+        let width = [(Axle::Front, &car.tire), (Axle::Rear, &car.rear_tire)]
+            .map(|(axle, tire)| p.track_of(axle) + tire.coefficients.width_m.unwrap_or(0.21))
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
         Self {
             dt_s: scene.step_s,
             wheelbase_m: p.wheelbase_m,
