@@ -166,3 +166,30 @@ fn an_axle_value_out_of_range_is_refused_at_its_line_and_column() {
         assert!(e.allowed.contains(says), "{e}");
     }
 }
+
+/// A sweep addresses an axle's own values by their scene paths, though a scene leaves them out
+/// while unset: the sweep's scene tree holds them (`null`, the toe as 0, a per-axle tire as its
+/// empty structure), and the rear's other fields keep the rear's values.
+#[test]
+fn a_sweep_sets_an_axles_own_values_by_their_paths() {
+    use tvdsim_engine::sweep::{ParameterValue, set_parameters};
+    let num = |p: &str, x: f64| (p.to_string(), ParameterValue::Number(x));
+    let s = set_parameters(
+        &Scene::default(),
+        &[
+            num("vehicle.rear.track_m", 1.55),
+            num("vehicle.front.toe_deg", 0.1),
+            num("tire.rear.scaling.lmuy", 0.8),
+        ],
+    )
+    .unwrap();
+    assert_eq!(s.vehicle.track_of(Axle::Rear), 1.55);
+    assert_eq!(s.vehicle.track_of(Axle::Front), 1.8);
+    assert_eq!(s.vehicle.front.toe_deg, 0.1);
+    assert_eq!(s.vehicle.rear.roll_centre_height_m, 0.12);
+    assert_eq!(s.tire.rear.scaling.lmuy, Some(0.8));
+    assert_eq!(s.tire.front, Default::default());
+    // and refuses an axle value out of range, naming its path
+    let e = set_parameters(&Scene::default(), &[num("vehicle.rear.toe_deg", 9.0)]).unwrap_err();
+    assert_eq!(e.path, "vehicle.rear.toe_deg");
+}
