@@ -18,7 +18,9 @@ use tvdsim_engine::vehicle::Car;
 
 use super::params::{Param, driveline_params_of};
 use super::ticks::ticks_of;
-use super::variables::{Causality, Kind, SLIP_STATE_CODES, Variable, slip_state_code};
+use super::variables::{
+    Causality, Kind, SLIP_STATE_CODES, Variable, slip_state_code, take_real_input,
+};
 use super::{ModelError, StepDone};
 
 /// The inputs, in value-reference order (0..7).
@@ -215,23 +217,10 @@ impl DrivelineModel {
 
     /// Sets a real variable (an input any time, a parameter before the run starts).
     pub fn set_real(&mut self, vr: usize, value: f64, started: bool) -> Result<(), ModelError> {
-        let v = &self.vars[vr];
-        if !value.is_finite() {
-            return Err(ModelError::error(format!(
-                "{} = {value}: not a number (allowed: a finite value in {})",
-                v.name, v.unit
-            )));
-        }
-        if vr < INPUTS.len() {
-            self.inputs[vr] = value;
+        if take_real_input(&self.vars, &mut self.inputs, vr, value, started)? {
             return Ok(());
         }
-        if started {
-            return Err(ModelError::error(format!(
-                "{} is a parameter: it is set before the run starts",
-                v.name
-            )));
-        }
+        let v = &self.vars[vr];
         let mut scene = self.scene.clone();
         if vr == STEP_S {
             let (lo, hi) = v.range.unwrap_or((0.0, 0.0));
@@ -251,7 +240,11 @@ impl DrivelineModel {
             })?;
         }
         let (d, w) = build(&scene).map_err(|e| {
-            ModelError::error(format!("{} = {value} is out of range: {e:#}", v.name))
+            ModelError::error(format!(
+                "{} = {value} is out of range: {}",
+                v.name,
+                tvdsim_engine::files::error_chain(&*e)
+            ))
         })?;
         self.scene = scene;
         self.driveline = d;
@@ -315,7 +308,8 @@ impl DrivelineModel {
 
     /// The network at rest, as a car's is on the pad.
     pub fn initialize(&mut self) -> Result<(), ModelError> {
-        let (d, w) = build(&self.scene).map_err(|e| ModelError::error(format!("{e:#}")))?;
+        let (d, w) = build(&self.scene)
+            .map_err(|e| ModelError::error(tvdsim_engine::files::error_chain(&*e)))?;
         self.driveline = d;
         self.wheels = w;
         self.time_s = self.start_s;

@@ -89,8 +89,13 @@ pub fn load_model(resources: &Path, guid: &str) -> Result<Model, String> {
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| format!("resource {}: {e}", path.display()))?;
             let scene = parse_scene_file(&text, &path).map_err(|e| format!("resource {e}"))?;
-            let m = DrivelineModel::new(&scene.driveline)
-                .map_err(|e| format!("resource {}: {e:#}", path.display()))?;
+            let m = DrivelineModel::new(&scene.driveline).map_err(|e| {
+                format!(
+                    "resource {}: {}",
+                    path.display(),
+                    tvdsim_engine::files::error_chain(&*e)
+                )
+            })?;
             Ok(Model::Driveline(Box::new(m)))
         }
         other => Err(format!(

@@ -88,8 +88,13 @@ fn describe(kind: &FmuKind) -> Result<(String, String), PackError> {
             )
         }
         FmuKind::Driveline(spec) => {
-            let vars = super::driveline::variables(spec)
-                .map_err(|e| PackError::Input(format!("driveline {}: {e:#}", spec.kind())))?;
+            let vars = super::driveline::variables(spec).map_err(|e| {
+                PackError::Input(format!(
+                    "driveline {}: {}",
+                    spec.kind(),
+                    tvdsim_engine::files::error_chain(&*e)
+                ))
+            })?;
             model_description(
                 &format!("tvdsim driveline {}", spec.kind()),
                 &format!(

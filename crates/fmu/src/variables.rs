@@ -111,3 +111,36 @@ pub fn slip_state_code(s: tvdsim_engine::driveline::SlipState) -> i32 {
 
 /// How [`slip_state_code`]'s numbers read, for the variables' descriptions.
 pub const SLIP_STATE_CODES: &str = "0 open, 1 stuck, 2 slipping forward, 3 slipping backward";
+
+/// The checks both models make before they take a real value, in one place so the two FMUs refuse
+/// alike: a value must be finite, and a parameter is set only before the run starts (FMI 2.0,
+/// section 4.2.4: a parameter of causality "parameter" and variability "fixed" may change only
+/// during initialization). An input is stored at once and gives `Ok(true)`; a parameter that may be
+/// set gives `Ok(false)`, left to the model.
+pub(crate) fn take_real_input(
+    vars: &[Variable],
+    inputs: &mut [f64],
+    vr: usize,
+    value: f64,
+    started: bool,
+) -> Result<bool, super::ModelError> {
+    let v = &vars[vr];
+    if !value.is_finite() {
+        return Err(super::ModelError::error(format!(
+            "{} = {value}: not a number (allowed: a finite value in {})",
+            v.name, v.unit
+        )));
+    }
+    if vr < inputs.len() {
+        inputs[vr] = value;
+        return Ok(true);
+    }
+    if started {
+        return Err(super::ModelError::error(format!(
+            "{} is a parameter: it is set before the run starts (before \
+             fmi2ExitInitializationMode, or after fmi2Reset)",
+            v.name
+        )));
+    }
+    Ok(false)
+}

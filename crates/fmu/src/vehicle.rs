@@ -9,7 +9,9 @@ use tvdsim_engine::vehicle::{CORNER_NAMES, Car};
 
 use super::params::{Param, params_of};
 use super::ticks::ticks_of;
-use super::variables::{Causality, Kind, SLIP_STATE_CODES, Variable, slip_state_code};
+use super::variables::{
+    Causality, Kind, SLIP_STATE_CODES, Variable, slip_state_code, take_real_input,
+};
 use super::{ModelError, StepDone};
 
 /// The inputs, in value-reference order (0..6).
@@ -256,23 +258,8 @@ impl VehicleModel {
 
     /// Sets a real variable (an input any time, a parameter before the run starts).
     pub fn set_real(&mut self, vr: usize, value: f64, started: bool) -> Result<(), ModelError> {
-        let v = &self.vars[vr];
-        if !value.is_finite() {
-            return Err(ModelError::error(format!(
-                "{} = {value}: not a number (allowed: a finite value in {})",
-                v.name, v.unit
-            )));
-        }
-        if vr < INPUTS.len() {
-            self.inputs[vr] = value;
+        if take_real_input(&self.vars, &mut self.inputs, vr, value, started)? {
             return Ok(());
-        }
-        if started {
-            return Err(ModelError::error(format!(
-                "{} is a parameter: it is set before the run starts (before \
-                 fmi2ExitInitializationMode, or after fmi2Reset)",
-                v.name
-            )));
         }
         let p = self.params[vr - FIRST_PARAM];
         let mut scene = self.scene.clone();
@@ -282,7 +269,11 @@ impl VehicleModel {
         validate_scene(&scene)
             .map_err(|e| ModelError::error(format!("{} = {value} is out of range: {e}", p.name)))?;
         tvdsim_engine::sim::build_car(&scene).map_err(|e| {
-            ModelError::error(format!("{} = {value} is out of range: {e:#}", p.name))
+            ModelError::error(format!(
+                "{} = {value} is out of range: {}",
+                p.name,
+                tvdsim_engine::files::error_chain(&*e)
+            ))
         })?;
         self.scene = scene;
         Ok(())
@@ -389,8 +380,13 @@ impl VehicleModel {
                 }
             }
             _ => {
-                let s = Stepper::new(&self.scene)
-                    .map_err(|e| ModelError::error(format!("scene {}: {e:#}", self.scene.name)))?;
+                let s = Stepper::new(&self.scene).map_err(|e| {
+                    ModelError::error(format!(
+                        "scene {}: {}",
+                        self.scene.name,
+                        tvdsim_engine::files::error_chain(&*e)
+                    ))
+                })?;
                 self.stepper = Some(s);
             }
         }
