@@ -7,14 +7,17 @@
 //! through this crate. It imports only `std` and `crc32fast`.
 //!
 //! Its API: [`MAX_TEXT_BYTES`] and [`read_text`] (capped text input), the safe file stems, the
-//! atomic writers, and [`error_chain`], the one text of an error and its causes that every
-//! message about a file goes through.
+//! atomic writers, [`error_chain`], the one text of an error and its causes that every
+//! message about a file goes through, and [`sha256`], the hash that names a file's bytes (a
+//! replay's embedded files, an export's metadata).
 
 #![warn(missing_docs)]
 
 mod message;
+mod sha256;
 
 pub use message::error_chain;
+pub use sha256::{sha256, sha256_hex};
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
