@@ -9,11 +9,11 @@ use super::Exit;
 use crate::analysis::RunResult;
 use crate::driveline::SlipState;
 use crate::export::mcap::{
-    ActuatorMode, ActuatorState, BodyState, CarShape, CommandState, McapRun, Tick, WheelState,
-    YawControlState, encode_mcap,
+    ActuatorMode, ActuatorState, BodyState, CarShape, CommandState, FileRecord, McapRun, Tick,
+    WheelState, YawControlState, encode_mcap,
 };
 use crate::files::{self, Existing};
-use crate::scene::Scene;
+use crate::scene::{FileSource, Scene, scene_files};
 use crate::sim::Sample;
 use crate::vehicle::{BODY_CENTRE_FROM_CG, BODY_HALF_EXTENTS, ackermann_angles_rad, bevy_to_iso};
 
@@ -120,10 +120,36 @@ fn tick(scene: &Scene, s: &Sample) -> Tick {
     }
 }
 
+/// The files the run read (its scene's, [`scene_files`]) with their hashes, their bytes from
+/// `files`: the disk for a run, the replay's embedded copies for a re-simulated one, so both
+/// name the same bytes.
+fn file_records(scene: &Scene, files: &dyn FileSource) -> Result<Vec<FileRecord>, Exit> {
+    scene_files(scene)
+        .into_iter()
+        .map(|f| {
+            let text = files.read_text(&f.path).map_err(|e| {
+                Exit::Failure(format!("{} {}: cannot read the file: {e}", f.role, f.path))
+            })?;
+            Ok(FileRecord {
+                sha256: files::sha256_hex(text.as_bytes()),
+                bytes: text.len() as u64,
+                role: f.role,
+                path: f.path,
+            })
+        })
+        .collect()
+}
+
 /// Writes the run `r` as MCAP at `file` (never replacing one; its folder is created), and says
-/// what it wrote unless `quiet`.
-pub(super) fn write_run_mcap(r: &RunResult, file: &Path, quiet: bool) -> Result<(), Exit> {
+/// what it wrote unless `quiet`; the files the run read are hashed from `files`.
+pub(super) fn write_run_mcap(
+    r: &RunResult,
+    file: &Path,
+    quiet: bool,
+    files: &dyn FileSource,
+) -> Result<(), Exit> {
     let fail = |e: &dyn std::fmt::Display| Exit::Failure(format!("{}: {e}", file.display()));
+    let file_records = file_records(&r.scene, files)?;
     let scene_ron = ron::ser::to_string_pretty(&r.scene, ron::ser::PrettyConfig::default())
         .map_err(|e| fail(&e))?;
     // The summary without the fields that measure the machine (wall time, real-time factor), so
@@ -144,6 +170,7 @@ pub(super) fn write_run_mcap(r: &RunResult, file: &Path, quiet: bool) -> Result<
         shaft_names: &r.shaft_names,
         actuator_names: &r.actuator_names,
         ticks: &ticks,
+        files: &file_records,
     };
     let (bytes, stats) = encode_mcap(&run).map_err(|e| fail(&e))?;
     files::write_atomic(file, Existing::Refuse, |out| out.write_all(&bytes)).map_err(|e| {

@@ -7,6 +7,7 @@ use super::Exit;
 use super::args::RunArgs;
 use super::output::{format_summary, json_line, write_run_outputs};
 use super::scenes::{load_scenes, run_all};
+use crate::scene::Disk;
 
 /// Runs every scene; a scene that fails to run is reported and the others still run (exit code 1
 /// at the end), a scene that does not load stops everything before it starts (exit code 2).
@@ -46,7 +47,7 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Exit> {
             }
         }
         if let Some(file) = &args.mcap {
-            super::mcap::write_run_mcap(&r, file, args.quiet || args.json)?;
+            super::mcap::write_run_mcap(&r, file, args.quiet || args.json, &Disk)?;
         }
         if args.json {
             let v = serde_json::to_value(&r.summary).map_err(|e| Exit::Failure(e.to_string()))?;

@@ -62,12 +62,13 @@ pub(super) fn open_window(
     options: DriveOptions,
     opening: Opening,
 ) -> Result<(), Exit> {
-    let car = crate::sim::build_car(&scene)?;
-    let playback = match opening {
-        Opening::Drive => None,
-        Opening::Replay { replay, file, at_s } => {
-            Some(crate::gui::Playback::new(*replay, file, at_s))
-        }
+    let (car, playback) = match opening {
+        Opening::Drive => (crate::sim::build_car(&scene)?, None),
+        // A replay's car from its own files (embedded; on disk before format 5).
+        Opening::Replay { replay, file, at_s } => (
+            crate::sim::build_car_with(&scene, replay.files.source())?,
+            Some(crate::gui::Playback::new(*replay, file, at_s)),
+        ),
     };
     let exit = crate::gui::run_window(scene, car, options, playback);
     if exit.is_success() {

@@ -80,6 +80,7 @@ fn stop(rec: &mut Recording, state: &mut RecordState, clock: &SimClock) {
     if let Some(first) = replay.segments.first_mut() {
         first.header.play_from_tick = from_tick;
     }
+    replay.retain_referenced_files();
     rec.keep_finished = false;
     let keep_from = rec.segments.len().saturating_sub(1);
     rec.segments.drain(..keep_from);

@@ -196,10 +196,11 @@ fn a_crafted_replay_with_a_hostile_scene_exits_2_naming_the_field() {
     );
 }
 
-/// A recording whose tire file has moved away since: every replay command that re-simulates says
-/// which file and why, once.
+/// A recording whose tire file has moved away since: the replay carries the file's bytes, so
+/// every replay command that re-simulates still works (`replay_files.rs` has the replays from
+/// before, which name the file and why, once); the scene itself is bad input now.
 #[test]
-fn a_replay_whose_tire_file_moved_names_it_and_says_the_cause_once() {
+fn a_replay_whose_tire_file_moved_still_re_simulates_and_the_scene_names_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let tir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/tires/pac2002_205_60R15.tir");
@@ -227,16 +228,8 @@ fn a_replay_whose_tire_file_moved_names_it_and_says_the_cause_once() {
     ] {
         let out = tvdsim(cmd, d);
         let stderr = String::from_utf8_lossy(&out.stderr);
-        // Exit 1 today (the run cannot be rebuilt); issue 26's embedded files will make it 2.
-        assert!(
-            matches!(out.status.code(), Some(1 | 2)),
-            "tvdsim {}: {stderr}",
-            cmd.join(" ")
-        );
-        assert!(stderr.contains("moved.tir"), "{stderr}");
-        assert!(stderr.contains("No such file"), "{stderr}");
-        assert_says_each_cause_once(&stderr);
+        assert!(out.status.success(), "tvdsim {}: {stderr}", cmd.join(" "));
     }
-    // The scene itself now refuses the same way, with exit 2.
+    // The scene itself refuses, with exit 2, naming the file and the cause once.
     assert_bad_input(&["check", "s.ron"], d, "moved.tir");
 }

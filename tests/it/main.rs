@@ -11,6 +11,7 @@ mod maneuvers;
 mod mcap;
 mod python;
 mod replay;
+mod replay_files;
 mod sweep;
 #[cfg(feature = "window")]
 mod window;

@@ -26,7 +26,7 @@ pub(super) fn run(args: &ExportArgs) -> Result<(), Exit> {
         }
         if let Some(mcap) = &args.mcap {
             let path = segment_csv_path(mcap, k);
-            write_run_mcap(result, &path, false)?;
+            write_run_mcap(result, &path, false, replay.files.source())?;
         }
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! `tvdsim replay upgrade FILE --out NEW.tvdr`: a recording re-simulated with this build, written
-//! to a new file with how far its samples moved.
+//! to a new file with how far its samples moved; a recording from before format 5 gets the files
+//! its scenes read embedded.
 
 use super::read_replay;
 use crate::cli::Exit;
@@ -39,6 +40,9 @@ pub(super) fn run(args: &UpgradeArgs) -> Result<(), Exit> {
                 );
             }
         }
+    }
+    for f in &up.newly_embedded {
+        println!("embedded {} ({}, read from disk now)", f.role, f.path);
     }
     up.replay
         .write_new(&args.out)

@@ -9,7 +9,8 @@ use bevy::prelude::*;
 use super::timeline::{Playback, SeekPlan};
 use crate::replay::{SAMPLE_NAMES, first_bit_difference, sample_values};
 use crate::sim::{
-    CommandSource, Restart, RunGeneration, SimClock, SimSettings, SimStatus, Telemetry, build_car,
+    CommandSource, Restart, RunGeneration, SimClock, SimSettings, SimStatus, Telemetry,
+    build_car_with,
 };
 
 /// Wall time a frame may spend running the physics ahead while seeking.
@@ -35,7 +36,7 @@ fn start_segment(
     commands: &mut Commands,
 ) {
     let seg = &pb.replay.segments[k];
-    let car = match build_car(&seg.header.scene) {
+    let car = match build_car_with(&seg.header.scene, pb.replay.files.source()) {
         Ok(car) => car,
         Err(e) => {
             pb.message = format!("segment {}: {}", k + 1, crate::files::error_chain(&*e));

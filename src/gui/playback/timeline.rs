@@ -245,6 +245,7 @@ mod tests {
                     vec![(0, DriveCommand::default()), (10, on)],
                 ),
             ],
+            files: Default::default(),
         };
         Playback::new(replay, "x.tvdr".into(), 0.0)
     }

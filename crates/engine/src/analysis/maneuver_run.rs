@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use super::maneuver as m;
 use crate::scene::{ManeuverKind, Scene, SteadyCircle, min_launch_s};
 use crate::sim::Sample;
-use crate::vehicle::SurfaceSpec;
+use crate::vehicle::{SurfaceSpec, YawController};
 
 /// The metrics of a run, by name; a metric the run could not produce is `None`.
 pub type MetricMap = BTreeMap<String, Option<f64>>;
@@ -18,7 +18,17 @@ pub type MetricMap = BTreeMap<String, Option<f64>>;
 /// `yaw_rate_rms_error_degps` (against the controller's own reference, from the first tick the
 /// controller runs; a passive run against the reference the controller would have followed,
 /// rebuilt from its history).
-pub fn maneuver_metrics(scene: &Scene, history: &[Sample]) -> Option<MetricMap> {
+///
+/// `controller` is the yaw controller of the car that ran (its single-track model, friction and
+/// target), the one a passive run's reference is rebuilt with. A passive run whose scene gives no
+/// target gradient is measured against the car's own: the gradient this run measured when it is
+/// a steady circle (ISO 4138, the passive car's own understeer), else the controller's fallback,
+/// the single-track model's (see [`YawController::target_gradient_rad_per_mps2`]).
+pub fn maneuver_metrics(
+    scene: &Scene,
+    history: &[Sample],
+    controller: &YawController,
+) -> Option<MetricMap> {
     if scene.maneuver.kind.is_schedules() {
         return None;
     }
@@ -30,6 +40,8 @@ pub fn maneuver_metrics(scene: &Scene, history: &[Sample]) -> Option<MetricMap> 
     let ay = col(&|s| s.lateral_accel_mps2);
     let ratio = scene.vehicle.steering_ratio;
     let mut out = MetricMap::new();
+    // The understeer gradient this run measured (a steady circle's), deg/g.
+    let mut measured_gradient = None;
     let mut put = |k: &str, v: Option<f64>| {
         out.insert(k.to_string(), v.filter(|v| v.is_finite()));
     };
@@ -49,10 +61,10 @@ pub fn maneuver_metrics(scene: &Scene, history: &[Sample]) -> Option<MetricMap> 
                 },
                 scene.vehicle.wheelbase_m,
             );
-            put(
-                "understeer_gradient_deg_per_g",
-                r.map(|r| r.understeer_gradient_deg_per_g),
-            );
+            measured_gradient = r
+                .map(|r| r.understeer_gradient_deg_per_g)
+                .filter(|k| k.is_finite());
+            put("understeer_gradient_deg_per_g", measured_gradient);
             put(
                 "linear_range_limit_mps2",
                 r.and_then(|r| r.linear_limit_mps2),
@@ -140,9 +152,15 @@ pub fn maneuver_metrics(scene: &Scene, history: &[Sample]) -> Option<MetricMap> 
             "yaw_rate_rms_error_degps",
             m::yaw_rate_rms_error_degps(&t, &yaw, &r_ref, from),
         );
-    } else if let Some(r_ref) = reference_yaw_rate_series_degps(scene, history) {
+    } else {
         // A passive run is measured against the reference the controller would have followed,
-        // so passive and controlled errors compare.
+        // so passive and controlled errors compare; with no target given, against the car's
+        // own gradient, the one this run measured if it measured one.
+        let mut ctl = controller.clone();
+        if ctl.spec.understeer_gradient_deg_per_g.is_none() {
+            ctl.spec.understeer_gradient_deg_per_g = measured_gradient;
+        }
+        let r_ref = controller_reference_series_degps(&ctl, history);
         let r_ref: Vec<f64> = history
             .iter()
             .zip(r_ref)
@@ -161,45 +179,49 @@ pub fn maneuver_metrics(scene: &Scene, history: &[Sample]) -> Option<MetricMap> 
 /// rebuilt from a run's history with the controller's own functions and parameters (its target
 /// gradient, steer lag, grip bound from the friction under the wheels, and its minimum speed),
 /// stepped at the sample interval instead of the tick (sampled every tick, the controller's own
-/// series); `None` when the car cannot be built.
+/// series); `None` when the car cannot be built (its files are read from disk).
 pub fn reference_yaw_rate_series_degps(scene: &Scene, history: &[Sample]) -> Option<Vec<f64>> {
-    use crate::vehicle::{first_order_step, grip_bound_radps, reference_yaw_rate_radps};
     let ctl = crate::sim::build_car(scene).ok()?.yaw_control;
+    Some(controller_reference_series_degps(&ctl, history))
+}
+
+/// [`reference_yaw_rate_series_degps`] with the car's controller at hand (its target gradient:
+/// [`YawController::target_gradient_rad_per_mps2`]).
+pub fn controller_reference_series_degps(ctl: &YawController, history: &[Sample]) -> Vec<f64> {
+    use crate::vehicle::{first_order_step, grip_bound_radps, reference_yaw_rate_radps};
     let k = ctl.target_gradient_rad_per_mps2();
     let spec = &ctl.spec;
     let mut shaped: Option<f64> = None;
     let mut last_t = f64::NAN;
-    Some(
-        history
-            .iter()
-            .map(|x| {
-                let steer = x.command.steer_deg.to_radians();
-                let dt = x.t_s - last_t;
-                last_t = x.t_s;
-                let s = match shaped {
-                    Some(prev) if dt > 0.0 => {
-                        first_order_step(prev, steer, spec.reference_time_constant_s, dt)
-                    }
-                    _ => steer,
-                };
-                shaped = Some(s);
-                let v = x.speed_kmh / 3.6;
-                // The mean friction scale under the wheels that touch the road, as the
-                // controller takes it.
-                let (sum, n) = x
-                    .wheels
-                    .iter()
-                    .filter(|w| w.fz_n > 0.0)
-                    .fold((0.0, 0u32), |(s, n), w| (s + w.mu_scale, n + 1));
-                if v < spec.min_speed_mps || n == 0 {
-                    return 0.0;
+    history
+        .iter()
+        .map(|x| {
+            let steer = x.command.steer_deg.to_radians();
+            let dt = x.t_s - last_t;
+            last_t = x.t_s;
+            let s = match shaped {
+                Some(prev) if dt > 0.0 => {
+                    first_order_step(prev, steer, spec.reference_time_constant_s, dt)
                 }
-                let mu = sum / f64::from(n);
-                let bound = grip_bound_radps(ctl.nominal_mu * mu, spec.grip_fraction, v);
-                reference_yaw_rate_radps(v, s, ctl.model.wheelbase_m(), k, bound).to_degrees()
-            })
-            .collect(),
-    )
+                _ => steer,
+            };
+            shaped = Some(s);
+            let v = x.speed_kmh / 3.6;
+            // The mean friction scale under the wheels that touch the road, as the
+            // controller takes it.
+            let (sum, n) = x
+                .wheels
+                .iter()
+                .filter(|w| w.fz_n > 0.0)
+                .fold((0.0, 0u32), |(s, n), w| (s + w.mu_scale, n + 1));
+            if v < spec.min_speed_mps || n == 0 {
+                return 0.0;
+            }
+            let mu = sum / f64::from(n);
+            let bound = grip_bound_radps(ctl.nominal_mu * mu, spec.grip_fraction, v);
+            reference_yaw_rate_radps(v, s, ctl.model.wheelbase_m(), k, bound).to_degrees()
+        })
+        .collect()
 }
 
 /// The passive car's steady circle (ISO 4138) that measures its understeer gradient: the same

@@ -5,11 +5,12 @@ use bevy::prelude::*;
 use super::maneuver_run::{maneuver_metrics, passive_circle_scene};
 use super::metrics::summarize;
 use super::summary::RunSummary;
-use crate::scene::Scene;
+use crate::scene::{Disk, FileSource, Scene};
 use crate::sim::{
-    Interrupted, Sample, SimStatus, Telemetry, build_car, interrupt_requested, run_batch,
-    run_to_end,
+    Interrupted, Sample, SimStatus, Telemetry, build_car, build_car_with, interrupt_requested,
+    run_batch, run_to_end,
 };
+use crate::vehicle::YawController;
 
 /// Everything a finished run produced.
 pub struct RunResult {
@@ -79,13 +80,25 @@ pub fn run_scene_with(
     progress: impl FnMut(f64),
     setup: impl FnOnce(&mut App),
 ) -> anyhow::Result<(RunResult, App)> {
-    let car = build_car(scene)?;
+    run_scene_from(scene, &Disk, progress, setup)
+}
+
+/// [`run_scene_with`] with the scene's files read from `files` (a replay's embedded copies).
+pub fn run_scene_from(
+    scene: &Scene,
+    files: &dyn FileSource,
+    progress: impl FnMut(f64),
+    setup: impl FnOnce(&mut App),
+) -> anyhow::Result<(RunResult, App)> {
+    let car = build_car_with(scene, files)?;
+    let controller = car.yaw_control.clone();
     let run = run_to_end(scene, car, progress, setup);
     if interrupt_requested() {
         return Err(Interrupted.into());
     }
     let result = result_of(
         scene,
+        &controller,
         run.telemetry,
         &run.status,
         run.wall_time_s,
@@ -115,14 +128,18 @@ pub fn run_scenes(scenes: &[Scene]) -> Vec<anyhow::Result<RunResult>> {
             Err(e) => out.push(Some(Err(e))),
         }
     }
-    let resolved: Vec<Scene> = batch.iter().map(|(s, _)| s.clone()).collect();
+    let resolved: Vec<(Scene, YawController)> = batch
+        .iter()
+        .map(|(s, car)| (s.clone(), car.yaw_control.clone()))
+        .collect();
     let runs = run_batch(batch);
     if interrupt_requested() {
         return scenes.iter().map(|_| Err(Interrupted.into())).collect();
     }
-    for ((i, scene), run) in slots.into_iter().zip(resolved).zip(runs) {
+    for ((i, (scene, controller)), run) in slots.into_iter().zip(resolved).zip(runs) {
         out[i] = Some(Ok(result_of(
             &scene,
+            &controller,
             run.telemetry,
             &run.status,
             run.wall_time_s,
@@ -138,6 +155,7 @@ pub fn run_scenes(scenes: &[Scene]) -> Vec<anyhow::Result<RunResult>> {
 /// The result of a finished run: its summary (with the maneuver's metrics) and history.
 fn result_of(
     scene: &Scene,
+    controller: &YawController,
     telemetry: Telemetry,
     status: &SimStatus,
     wall_time_s: f64,
@@ -152,7 +170,7 @@ fn result_of(
         wall_time_s,
         stepping_s,
     );
-    summary.metrics = maneuver_metrics(scene, &telemetry.history);
+    summary.metrics = maneuver_metrics(scene, &telemetry.history, controller);
     // The lane change's verdict comes from the course the kind's driver ran (its cones).
     if let (Some(m), Some(c)) = (&mut summary.metrics, summary.cones_down) {
         m.insert("cones_down".into(), Some(c as f64));

@@ -1,9 +1,10 @@
-//! The replay file format (version 4), little-endian throughout:
+//! The replay file format (version 5), little-endian throughout:
 //!
 //! ```text
 //! magic "TVDSIMRP" | format version u32 | header length u32 | header (JSON: tool version, sample
-//! interval in ticks, and per segment its full scene, what started it, the tick playback starts
-//! at and the tick it ended) | per segment: command count u64, commands (tick u64, target km/h
+//! interval in ticks, per segment its full scene, what started it, the tick playback starts
+//! at and the tick it ended, and the embedded files: role, path, SHA-256, length) | per embedded
+//! file: length u64, bytes | per segment: command count u64, commands (tick u64, target km/h
 //! f64, steer deg f64, actuator forces 2 x f64, flag byte u8 (bit 0: a throttle is given, bit 1:
 //! the yaw controller is on, bit 2: a yaw-moment request follows, bit 3: a drive torque
 //! follows) + throttle f64 [+ yaw moment N m f64 if bit 2] [+ drive torque N m f64 if bit 3]),
@@ -14,10 +15,12 @@
 //! A drive is a list of segments: each starts a fresh run of its scene (the start, a reset, new
 //! parameters or driveline from the UI, a loaded scene), so a drive with resets re-simulates as
 //! one fresh run per segment. Commands are stored only when they change, so a long drive stays
-//! small. Version 1 files (one segment, header with a single scene), version 2 files (the old
-//! driveline form) and version 3 files (no yaw-moment request or drive torque: every command
-//! record 49 bytes, only bits 0 and 1 of its flag byte read) are still read, and re-simulate bit
-//! for bit.
+//! small. Every file the scenes read (a .tir file) is embedded ([`super::embedded`]), so
+//! re-simulation needs no file beside the replay. Version 1 files (one segment, header with a
+//! single scene), version 2 files (the old driveline form), version 3 files (no yaw-moment request
+//! or drive torque: every command record 49 bytes, only bits 0 and 1 of its flag byte read) and
+//! version 4 files (no embedded files: [`ReplayFiles::OnDisk`]) are still read, and re-simulate
+//! bit for bit.
 //!
 //! A file is accepted only whole: a wrong magic (foreign file), a newer version, a short read
 //! anywhere (truncation), a bad checksum (corruption) or trailing bytes are each reported with the
@@ -28,6 +31,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::embedded::{
+    FIRST_EMBEDDING_FORMAT, FileEntry, ReplayFiles, entries, missing_file, read_files, write_files,
+};
+use super::reader::Reader;
 use crate::files::{Existing, write_atomic};
 use crate::scene::Scene;
 use crate::sim::RunCause;
@@ -37,12 +44,13 @@ use crate::vehicle::DriveCommand;
 pub const MAGIC: &[u8; 8] = b"TVDSIMRP";
 /// The last 8 bytes of every complete replay file (after the CRC-32).
 pub const END: &[u8; 8] = b"TVDSIMEN";
-/// 4: a command may carry a yaw-moment request and a drive torque (`DriveCommand::yaw_moment_nm`,
+/// 5: the files the scenes read are embedded (the header's `files`, their bytes after it); 4: a
+/// command may carry a yaw-moment request and a drive torque (`DriveCommand::yaw_moment_nm`,
 /// `drive_torque_nm`: flag bits 2 and 3, each with its value after the throttle), so a build
 /// that does not know them refuses the file instead of misreading its records; 3: the scene's
 /// driveline in the tagged form (`kind` and that kind's fields); 1 and 2 hold the old form
 /// (`kind`, `params`), converted on reading.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// The smallest command record (no yaw moment, no drive torque), the only size before version 4.
 const COMMAND_BYTES: usize = 8 + 4 * 8 + 1 + 8;
 const SAMPLE_BYTES: usize = 8 + SAMPLE_FIELDS * 8;
@@ -107,6 +115,8 @@ pub struct Replay {
     pub sample_every_ticks: u64,
     /// The drive's runs, in the order they were driven.
     pub segments: Vec<Segment>,
+    /// The files the segments' scenes read: embedded, or (before format 5) on disk.
+    pub files: ReplayFiles,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -114,6 +124,9 @@ struct HeaderV2 {
     tool_version: String,
     sample_every_ticks: u64,
     segments: Vec<SegmentHeader>,
+    /// Format 5 on (absent before: no file embedded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    files: Option<Vec<FileEntry>>,
 }
 
 #[derive(Deserialize)]
@@ -154,14 +167,18 @@ impl Replay {
         let mut b = Vec::new();
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        let no_files = Default::default();
+        let files = self.files.embedded().unwrap_or(&no_files);
         let header = HeaderV2 {
             tool_version: self.tool_version.clone(),
             sample_every_ticks: self.sample_every_ticks,
             segments: self.segments.iter().map(|s| s.header.clone()).collect(),
+            files: Some(entries(files)),
         };
         let header = serde_json::to_vec(&header).expect("the header serialises");
         b.extend_from_slice(&(header.len() as u32).to_le_bytes());
         b.extend_from_slice(&header);
+        write_files(&mut b, files);
         for seg in &self.segments {
             write_records(&mut b, &seg.commands, &seg.samples);
         }
@@ -172,7 +189,31 @@ impl Replay {
     }
 
     /// Writes atomically (a temporary file renamed into place), and never over an existing file.
+    /// A replay that does not hold every file its scenes read is refused (it could not be
+    /// re-simulated): one from before format 5 gets them with [`Self::embed_from_disk`].
     pub fn write_new(&self, path: &Path) -> Result<(), ReplayError> {
+        let refuse = |what: String| ReplayError {
+            path: path.to_path_buf(),
+            offset: 0,
+            what: format!("not written: {what}"),
+        };
+        let scenes = self.segments.iter().map(|s| &s.header.scene);
+        match &self.files {
+            ReplayFiles::Embedded(files) => {
+                if let Some(what) = missing_file(files, scenes) {
+                    return Err(refuse(what));
+                }
+            }
+            ReplayFiles::OnDisk { .. } => {
+                if let Some(f) = self.file_refs().first() {
+                    return Err(refuse(format!(
+                        "{} ({}) is not embedded (the replay is from before format \
+                         {FIRST_EMBEDDING_FORMAT}); embed the files first",
+                        f.role, f.path
+                    )));
+                }
+            }
+        }
         let bytes = self.to_bytes();
         write_atomic(path, Existing::Refuse, |w| w.write_all(&bytes)).map_err(|e| ReplayError {
             path: path.to_path_buf(),
@@ -219,16 +260,19 @@ impl Replay {
             ));
         }
         // Check the frame (end marker, checksum) before trusting any length field.
+        // Where the frame is broken, the embedded files are looked at first: a file cut inside
+        // one, or a change of its bytes, is named.
         if bytes.len() < 8 + 4 + 4 + 8 + 8 + 4 + 8 || &bytes[bytes.len() - 8..] != END {
-            return Err(r.error(
-                bytes.len(),
-                "the file is truncated (no end marker): it was not written completely".into(),
-            ));
+            let what = "the file is truncated (no end marker): it was not written completely";
+            return Err(Self::damaged_file(bytes, path, version)
+                .unwrap_or_else(|| r.error(bytes.len(), what.into())));
         }
         let body_end = bytes.len() - 12;
         let stored = u32::from_le_bytes(bytes[body_end..body_end + 4].try_into().expect("4 bytes"));
         if crc32fast::hash(&bytes[..body_end]) != stored {
-            return Err(r.error(body_end, "checksum mismatch: the file is corrupted".into()));
+            return Err(Self::damaged_file(bytes, path, version).unwrap_or_else(|| {
+                r.error(body_end, "checksum mismatch: the file is corrupted".into())
+            }));
         }
         let header_len = r.u32("the header length")? as usize;
         let header_at = r.pos;
@@ -266,6 +310,34 @@ impl Replay {
                 )
             })?;
         }
+        let files = match &header.files {
+            Some(entries) if version >= FIRST_EMBEDDING_FORMAT => {
+                ReplayFiles::Embedded(read_files(&mut r, entries, header_at)?)
+            }
+            None if version < FIRST_EMBEDDING_FORMAT => ReplayFiles::OnDisk {
+                format_version: version,
+            },
+            _ => {
+                let what = if version < FIRST_EMBEDDING_FORMAT {
+                    "has `files`, which"
+                } else {
+                    "has no `files`, which every"
+                };
+                return Err(r.error(
+                    header_at,
+                    format!(
+                        "the header {what} format {FIRST_EMBEDDING_FORMAT} on has (this file \
+                         says format {version})"
+                    ),
+                ));
+            }
+        };
+        if let Some(what) = files
+            .embedded()
+            .and_then(|f| missing_file(f, header.segments.iter().map(|s| &s.scene)))
+        {
+            return Err(r.error(header_at, what));
+        }
         let mut segments = Vec::with_capacity(header.segments.len().min(1024));
         for seg in header.segments {
             let (commands, samples) = r.records(version)?;
@@ -282,7 +354,25 @@ impl Replay {
             tool_version: header.tool_version,
             sample_every_ticks: header.sample_every_ticks,
             segments,
+            files,
         })
+    }
+
+    /// A file whose frame is broken (cut, or its checksum wrong), read as far as its embedded
+    /// files: the error naming one that is cut or whose bytes do not match their hash, if so.
+    fn damaged_file(bytes: &[u8], path: &Path, version: u32) -> Option<ReplayError> {
+        if version < FIRST_EMBEDDING_FORMAT {
+            return None;
+        }
+        let mut r = Reader {
+            bytes,
+            pos: 12,
+            path,
+        };
+        let header_len = r.u32("the header length").ok()? as usize;
+        let header_at = r.pos;
+        let header: HeaderV2 = serde_json::from_slice(r.take(header_len, "").ok()?).ok()?;
+        read_files(&mut r, &header.files?, header_at).err()
     }
 
     /// The header of a format 1 or 2 file: the old driveline form made readable first (see
@@ -312,6 +402,7 @@ impl Replay {
                     play_from_tick: 0,
                     end_tick: None,
                 }],
+                files: None,
             }
         } else {
             serde_json::from_value(json).map_err(|e| bad(e.to_string()))?
@@ -398,51 +489,7 @@ fn write_records(b: &mut Vec<u8>, commands: &[(u64, DriveCommand)], samples: &[S
 
 type Records = (Vec<(u64, DriveCommand)>, Vec<SampleRecord>);
 
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-    path: &'a Path,
-}
-
-impl<'a> Reader<'a> {
-    fn error(&self, offset: usize, what: String) -> ReplayError {
-        ReplayError {
-            path: self.path.to_path_buf(),
-            offset,
-            what,
-        }
-    }
-
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], ReplayError> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len());
-        match end {
-            Some(end) => {
-                let s = &self.bytes[self.pos..end];
-                self.pos = end;
-                Ok(s)
-            }
-            None => Err(self.error(self.pos, format!("the file ends inside {what} (truncated)"))),
-        }
-    }
-
-    fn u32(&mut self, what: &str) -> Result<u32, ReplayError> {
-        Ok(u32::from_le_bytes(
-            self.take(4, what)?.try_into().expect("4 bytes"),
-        ))
-    }
-
-    fn u64(&mut self, what: &str) -> Result<u64, ReplayError> {
-        Ok(u64::from_le_bytes(
-            self.take(8, what)?.try_into().expect("8 bytes"),
-        ))
-    }
-
-    fn f64(&mut self, what: &str) -> Result<f64, ReplayError> {
-        Ok(f64::from_le_bytes(
-            self.take(8, what)?.try_into().expect("8 bytes"),
-        ))
-    }
-
+impl Reader<'_> {
     /// One segment's commands and samples, in a file of format `version`.
     fn records(&mut self, version: u32) -> Result<Records, ReplayError> {
         let n = self.count("the command count", COMMAND_BYTES)?;
@@ -496,16 +543,5 @@ impl<'a> Reader<'a> {
             samples.push(SampleRecord { tick, values });
         }
         Ok((commands, samples))
-    }
-
-    /// A record count, checked against the bytes left so a bad count cannot allocate wildly.
-    fn count(&mut self, what: &str, record_bytes: usize) -> Result<usize, ReplayError> {
-        let at = self.pos;
-        let n = self.u64(what)?;
-        let left = (self.bytes.len() - self.pos) as u64;
-        if n > left / record_bytes as u64 {
-            return Err(self.error(at, format!("{what} {n} is larger than the file can hold")));
-        }
-        Ok(n as usize)
     }
 }

@@ -3,8 +3,9 @@
 
 use bevy::prelude::*;
 
+use super::embedded::{ReplayFiles, files_of};
 use super::format::{Replay, SAMPLE_FIELDS, SampleRecord, Segment, SegmentHeader};
-use crate::scene::Scene;
+use crate::scene::{Disk, EmbeddedFiles, Scene, scene_files};
 use crate::sim::{CommandSource, RunCause, RunStarted, Sample, SimClock, SimSystems, Telemetry};
 use crate::vehicle::DriveCommand;
 
@@ -56,6 +57,9 @@ pub struct Recording {
     /// Keep finished segments when a new one starts (recording a drive); otherwise only the
     /// current one is kept (the window's log while not recording, so it can start any time).
     pub keep_finished: bool,
+    /// The files the segments' scenes read, each read once as its segment began (or handed in
+    /// with [`Self::with_files`]); the replay embeds them.
+    pub files: EmbeddedFiles,
 }
 
 impl Recording {
@@ -65,7 +69,15 @@ impl Recording {
             sample_every_ticks,
             segments: Vec::new(),
             keep_finished: true,
+            files: EmbeddedFiles::default(),
         }
+    }
+
+    /// The recording with `files` held already: the bytes the run's car was built from, so the
+    /// replay embeds exactly those (a file is read from disk only if it is not among them).
+    pub fn with_files(mut self, files: EmbeddedFiles) -> Self {
+        self.files = files;
+        self
     }
 
     /// Closes the current segment after `last_tick` ticks and opens one for a fresh run.
@@ -75,7 +87,11 @@ impl Recording {
         }
         if !self.keep_finished {
             self.segments.clear();
+            self.files.retain_referenced(&scene_files(&scene));
         }
+        // Read as the run starts, when its car has just been built from the same files. One
+        // that cannot be read stays out: the replay then refuses to be written, naming it.
+        let _ = self.files.capture(&scene_files(&scene), &Disk);
         self.segments.push(Segment {
             header: SegmentHeader {
                 scene,
@@ -94,10 +110,13 @@ impl Recording {
         if let Some(current) = segments.last_mut() {
             current.header.end_tick = Some(last_tick);
         }
+        let mut files = self.files.clone();
+        files.retain_referenced(&files_of(segments.iter().map(|s| &s.header.scene)));
         Replay {
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
             sample_every_ticks: self.sample_every_ticks,
             segments,
+            files: ReplayFiles::Embedded(files),
         }
     }
 }

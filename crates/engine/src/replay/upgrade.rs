@@ -6,6 +6,10 @@
 //! tire slope, another linear solve) moves the last bits of those samples: the recording's inputs
 //! are still valid, only its samples are stale. Upgrading keeps the inputs, replaces the samples,
 //! and says how far they moved, so the user sees whether the change was one of rounding.
+//!
+//! A replay from before format 5 names its files (a .tir) without carrying them: upgrading reads
+//! them from disk once, re-simulates from those bytes and embeds them, so the new file needs
+//! nothing beside it.
 
 use super::format::{Replay, SAMPLE_NAMES, SampleRecord};
 use super::verify::{first_divergence, resimulate};
@@ -35,18 +39,26 @@ pub struct Upgrade {
     pub changes: Vec<SampleChange>,
     /// Samples recorded and re-simulated (they differ when a run now stops earlier or later).
     pub samples_old_new: (usize, usize),
+    /// The files embedded now that the old replay did not embed (role and path).
+    pub newly_embedded: Vec<crate::scene::FileRef>,
 }
 
 /// Re-simulates every segment of `replay` with this build's physics; see [`Upgrade`].
 pub fn upgrade(replay: &Replay) -> anyhow::Result<Upgrade> {
+    let mut embedded = replay.clone();
+    embedded.embed_from_disk()?;
+    let newly_embedded = match replay.files {
+        super::ReplayFiles::OnDisk { .. } => replay.file_refs(),
+        super::ReplayFiles::Embedded(_) => Vec::new(),
+    };
     let new_samples: Vec<Vec<SampleRecord>> =
-        resimulate(replay)?.into_iter().map(|(_, s)| s).collect();
+        resimulate(&embedded)?.into_iter().map(|(_, s)| s).collect();
     let first_divergence = first_divergence(replay, &new_samples);
     let changes = largest_changes(replay, &new_samples);
     let count = |s: &[Vec<SampleRecord>]| s.iter().map(Vec::len).sum::<usize>();
     let old_count: usize = replay.segments.iter().map(|s| s.samples.len()).sum();
     let new_count = count(&new_samples);
-    let mut upgraded = replay.clone();
+    let mut upgraded = embedded;
     upgraded.tool_version = env!("CARGO_PKG_VERSION").to_string();
     for (seg, samples) in upgraded.segments.iter_mut().zip(new_samples) {
         seg.samples = samples;
@@ -56,6 +68,7 @@ pub fn upgrade(replay: &Replay) -> anyhow::Result<Upgrade> {
         first_divergence,
         changes,
         samples_old_new: (old_count, new_count),
+        newly_embedded,
     })
 }
 

@@ -1,10 +1,13 @@
 //! Recording a headless run, and re-simulating a replay to verify or export it: every segment of a
-//! replay is a fresh run, so each is re-simulated in a fresh headless app.
+//! replay is a fresh run, so each is re-simulated in a fresh headless app, its car built from the
+//! replay's embedded files (no path the replay names is opened; a replay from before format 5
+//! reads them from disk once, before the first segment).
 
+use super::embedded::ReplayFiles;
 use super::format::{Replay, SAMPLE_NAMES, SampleRecord, Segment};
 use super::record::{Recording, ReplayFeed, ReplayPlugin};
-use crate::analysis::{RunResult, run_scene_with};
-use crate::scene::Scene;
+use crate::analysis::{RunResult, run_scene_from};
+use crate::scene::{Disk, EmbeddedFiles, FileSource, Scene, scene_files};
 use crate::sim::{CommandSource, SimClock, SimSettings, StopAtTick};
 
 /// Verification samples every this many seconds of simulated time.
@@ -15,15 +18,18 @@ pub fn sample_every_ticks(scene: &Scene) -> u64 {
     ((SAMPLE_EVERY_S / SimSettings::new(scene.clone()).dt_s()).round() as u64).max(1)
 }
 
-/// Runs a scene headless and returns its result with the replay of it.
+/// Runs a scene headless and returns its result with the replay of it. The scene's files are
+/// read once, first: the car is built from those bytes and the replay embeds them.
 pub fn record_scene(scene: &Scene) -> anyhow::Result<(RunResult, Replay)> {
     let every = sample_every_ticks(scene);
-    let (result, mut app) = run_scene_with(
+    let files = EmbeddedFiles::read(&scene_files(scene), &Disk)?;
+    let (result, mut app) = run_scene_from(
         scene,
+        &files,
         |_| {},
         |app| {
             app.add_plugins(ReplayPlugin)
-                .insert_resource(Recording::new(every));
+                .insert_resource(Recording::new(every).with_files(files.clone()));
         },
     )?;
     let last_tick = app.world().resource::<SimClock>().tick;
@@ -34,13 +40,16 @@ pub fn record_scene(scene: &Scene) -> anyhow::Result<(RunResult, Replay)> {
     Ok((result, rec.to_replay(last_tick)))
 }
 
-/// Re-simulates one segment: its scene driven by its commands up to its end, sampled the same way.
+/// Re-simulates one segment: its scene (its files from `files`) driven by its commands up to its
+/// end, sampled the same way.
 pub fn resimulate_segment(
     segment: &Segment,
     sample_every_ticks: u64,
+    files: &dyn FileSource,
 ) -> anyhow::Result<(RunResult, Vec<SampleRecord>)> {
-    let (result, mut app) = run_scene_with(
+    let (result, mut app) = run_scene_from(
         &segment.header.scene,
+        files,
         |_| {},
         |app| {
             app.add_plugins(ReplayPlugin)
@@ -60,12 +69,22 @@ pub fn resimulate_segment(
     Ok((result, samples))
 }
 
-/// Re-simulates every segment of a replay.
+/// Re-simulates every segment of a replay, its cars built from its embedded files ([`Replay::files`]);
+/// a replay from before format 5 has its files read from disk once, first (an unreadable one is
+/// the error, naming its role and path).
 pub fn resimulate(replay: &Replay) -> anyhow::Result<Vec<(RunResult, Vec<SampleRecord>)>> {
+    let from_disk;
+    let files: &dyn FileSource = match &replay.files {
+        ReplayFiles::Embedded(files) => files,
+        ReplayFiles::OnDisk { .. } => {
+            from_disk = EmbeddedFiles::read(&replay.file_refs(), &Disk)?;
+            &from_disk
+        }
+    };
     replay
         .segments
         .iter()
-        .map(|s| resimulate_segment(s, replay.sample_every_ticks))
+        .map(|s| resimulate_segment(s, replay.sample_every_ticks, files))
         .collect()
 }
 

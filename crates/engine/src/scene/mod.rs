@@ -4,10 +4,12 @@
 //! ranges, `finite` the walk that finds non-finite numbers, `positions` the light RON lexer that
 //! places every error at its file:line:col and field, `hints` what a field allows, `driveline`
 //! the driveline's kind-first syntax and its old form, `tire` the tire a scene names (its
-//! scaling factors, and the warnings for a tire that does not fit the car).
+//! scaling factors, and the warnings for a tire that does not fit the car), `files` the files a
+//! scene reads ([`scene_files`]) and where their text comes from ([`FileSource`]).
 
 mod course;
 mod driveline;
+mod files;
 mod finite;
 mod hints;
 mod load;
@@ -29,6 +31,10 @@ mod tests;
 pub use crate::vehicle::{ControlMode, ControlSpec};
 pub use course::{CONE_RADIUS_M, CONE_SPACING_M, CarOutline, Cone, Course, Lane, Side};
 pub use driveline::upgrade_old_drivelines;
+pub use files::{
+    Disk, EmbeddedFile, EmbeddedFiles, FileRef, FileSource, MAX_EMBEDDED_FILE_BYTES,
+    MAX_EMBEDDED_FILES, scene_files,
+};
 pub use hints::{driveline_kinds, outcomes};
 pub use load::{
     FILE_FIELD, SceneError, load_scene, parse_scene, parse_scene_file, ron_options, scene_text,

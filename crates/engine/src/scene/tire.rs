@@ -6,10 +6,10 @@
 //! left out is 1, so a user's file is used as it is.
 
 use std::fmt;
-use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::files::{Disk, FileSource};
 use super::schema::TireSpec;
 use crate::driveline::ParamError;
 use crate::tire::{MfCoefficients, TirError};
@@ -160,8 +160,20 @@ impl TireSpec {
     /// with it the built-in set starts from the table's LKY instead of [`BUILTIN_LKY`]. Old
     /// scenes and replays (which all hold it) give the same numbers bit for bit.
     pub fn coefficients(&self) -> Result<MfCoefficients, TirError> {
+        self.coefficients_from(&Disk)
+    }
+
+    /// [`Self::coefficients`] with the .tir file's text from `files` (a replay's embedded
+    /// copy, or the disk): the one place a scene's tire file is read.
+    pub fn coefficients_from(&self, files: &dyn FileSource) -> Result<MfCoefficients, TirError> {
         let mut c = match (&self.file, self.cornering_stiffness_scale) {
-            (Some(f), _) => MfCoefficients::from_tir_file(Path::new(f))?,
+            (Some(f), _) => {
+                let text = files.read_text(f).map_err(|source| TirError::Io {
+                    path: f.clone(),
+                    source,
+                })?;
+                MfCoefficients::from_tir_str(&text, f)?
+            }
             (None, Some(_)) => MfCoefficients::default(),
             (None, None) => builtin_tire(),
         };

@@ -49,7 +49,7 @@ pub use interrupt::{Interrupt, Interrupted};
 pub use maneuver::{ConeHit, ManeuverTrace};
 pub use plugin::{SimPlugin, SimSystems, deterministic_schedules};
 pub use restart::{CarTemplate, Restart, RunCause, RunGeneration, RunStarted};
-pub use runner::{FinishedRun, build_car, headless_app, run_to_end};
+pub use runner::{FinishedRun, build_car, build_car_with, headless_app, run_to_end};
 pub use settings::{SimClock, SimSettings, StopAtTick};
 pub use snapshot::CarSnapshot;
 pub use source::{CommandSource, maneuver_command};

@@ -12,7 +12,7 @@ use super::plugin::{LeanRapier, SimPlugin, deterministic_schedules};
 use super::settings::{SimClock, SimSettings};
 use super::stop::SimStatus;
 use super::telemetry::Telemetry;
-use crate::scene::Scene;
+use crate::scene::{Disk, FileSource, Scene};
 use crate::tire::TireModel;
 use crate::vehicle::Car;
 
@@ -24,7 +24,13 @@ pub(super) const CHUNK: Duration = Duration::from_millis(100);
 /// [`crate::scene::load_scene`] against the scene file's folder, with the scene's scaling
 /// factors: [`crate::scene::TireSpec::coefficients`]), vehicle, driveline and yaw controller.
 pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
-    let tire = TireModel::new(scene.tire.coefficients()?);
+    build_car_with(scene, &Disk)
+}
+
+/// [`build_car`] with the scene's files read from `files` ([`crate::scene::scene_files`] lists
+/// them): a replay's embedded copies, so re-simulation opens no path the replay names.
+pub fn build_car_with(scene: &Scene, files: &dyn FileSource) -> anyhow::Result<Car> {
+    let tire = TireModel::new(scene.tire.coefficients_from(files)?);
     Ok(Car::new(&scene.vehicle, &scene.driveline, tire)?.with_control(&scene.control))
 }
 

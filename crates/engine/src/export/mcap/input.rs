@@ -64,4 +64,20 @@ pub struct McapRun<'a> {
     pub actuator_names: &'a [String; 2],
     /// The samples, in time order.
     pub ticks: &'a [Tick],
+    /// Every file the run read besides the scene (the metadata record `files`).
+    pub files: &'a [FileRecord],
+}
+
+/// One file a run read (its tire file), as the metadata names it: the same role, path and
+/// SHA-256 a replay of the run embeds it with.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FileRecord {
+    /// The scene field that names the file (`tire.file`).
+    pub role: String,
+    /// The path the scene holds.
+    pub path: String,
+    /// The SHA-256 of the file's bytes, 64 hexadecimal digits.
+    pub sha256: String,
+    /// The file's length in bytes.
+    pub bytes: u64,
 }

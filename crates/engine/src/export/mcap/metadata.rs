@@ -5,8 +5,10 @@ use std::collections::BTreeMap;
 
 use super::input::McapRun;
 
-/// The records `scene` (its name and RON text), `summary` (the run summary's JSON) and `tvdsim`
-/// (the program's version and the scene time at log time 0).
+/// The records `scene` (its name and RON text), `summary` (the run summary's JSON), `tvdsim`
+/// (the program's version and the scene time at log time 0) and `files` (per file the run read,
+/// `<role>.path`, `<role>.sha256` and `<role>.bytes`: `tire.file.sha256`; empty for the
+/// built-in tire).
 pub fn metadata_records(run: &McapRun) -> Vec<::mcap::records::Metadata> {
     let record = |name: &str, pairs: &[(&str, String)]| ::mcap::records::Metadata {
         name: name.to_string(),
@@ -15,6 +17,18 @@ pub fn metadata_records(run: &McapRun) -> Vec<::mcap::records::Metadata> {
             .map(|(k, v)| (k.to_string(), v.clone()))
             .collect::<BTreeMap<_, _>>(),
     };
+    let files: Vec<(String, String)> = run
+        .files
+        .iter()
+        .flat_map(|f| {
+            [
+                (format!("{}.path", f.role), f.path.clone()),
+                (format!("{}.sha256", f.role), f.sha256.clone()),
+                (format!("{}.bytes", f.role), f.bytes.to_string()),
+            ]
+        })
+        .collect();
+    let files: Vec<(&str, String)> = files.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
     vec![
         record(
             "scene",
@@ -35,5 +49,6 @@ pub fn metadata_records(run: &McapRun) -> Vec<::mcap::records::Metadata> {
                 ),
             ],
         ),
+        record("files", &files),
     ]
 }

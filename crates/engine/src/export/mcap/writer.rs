@@ -188,7 +188,7 @@ fn stamp(ns: u64) -> Timestamp {
 
 /// The whole run as MCAP bytes: the frame tree (`/tf`), the 3-D scene (`/scene`), the plot topics
 /// (`/body`, `/command`, `/wheel/<corner>`, `/actuator/<name>`, `/shaft/<name>`, `/yaw_control`),
-/// one message per sample on each, and the metadata records `scene`, `summary` and `tvdsim`.
+/// one message per sample on each, and the metadata records `scene`, `summary`, `tvdsim` and `files`.
 pub fn encode_mcap(run: &McapRun) -> Result<(Vec<u8>, McapStats), McapError> {
     if run.ticks.is_empty() {
         return Err(McapError::NoSamples);
@@ -290,6 +290,7 @@ mod tests {
             scene_name: "t",
             scene_ron: "Scene()",
             summary_json: "{}",
+            files: &[],
             start_time_s: -1.0,
             car: CarShape {
                 wheel_centres_m: [
