@@ -129,7 +129,9 @@ struct Job {
     surface: String,
     kind: ManeuverKind,
     duration_s: f64,
-    /// The target gradient for a controlled run (the passive car's, measured).
+    /// The target gradient: the passive car's, measured by its dry circle (stage 1), for a
+    /// controlled run's controller and a passive run's reference; `None` for the circle itself
+    /// (it measures against the gradient it measures) and where the circle gave none.
     gradient_deg_per_g: Option<f64>,
     /// Sine: amplitude over A.
     amplitude_over_a: Option<f64>,
@@ -283,23 +285,23 @@ pub fn run_suite(opts: &SuiteOptions) -> anyhow::Result<Vec<Row>> {
     let circle = SteadyCircle::default();
     let circle_s = circle_duration_s(&circle);
     let sis = SlowlyIncreasingSteer::default();
-    let needs_gradient = opts.drivelines.iter().any(|d| d.has_actuators());
     let needs_a = opts.maneuvers.contains(&Maneuver::SineWithDwell);
 
-    // Stage 1: per driveline, the passive dry circle (the controller's target gradient, and the
-    // circle's own row) and the slowly increasing steer (A).
+    // Stage 1: per driveline, the passive dry circle and the slowly increasing steer (A). The
+    // circle always runs: its measured understeer gradient is the car's own, the controller's
+    // target and the reference every passive row's yaw-rate error is measured against (its own
+    // row measures against it too: `analysis::maneuver_metrics`), so no row falls back to the
+    // single-track model's.
     let mut stage1 = Vec::new();
     for &d in &opts.drivelines {
-        if needs_gradient || opts.maneuvers.contains(&Maneuver::SteadyCircle) {
-            stage1.push(job(
-                Maneuver::SteadyCircle,
-                d,
-                false,
-                "dry",
-                ManeuverKind::SteadyCircle(circle.clone()),
-                circle_s,
-            ));
-        }
+        stage1.push(job(
+            Maneuver::SteadyCircle,
+            d,
+            false,
+            "dry",
+            ManeuverKind::SteadyCircle(circle.clone()),
+            circle_s,
+        ));
         if needs_a {
             // 150 deg of steering wheel: past 0.375 g (the regression's top) for a car whose A
             // is up to ~110 deg; the ramp's remaining 120 deg are not needed.

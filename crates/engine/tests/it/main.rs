@@ -12,6 +12,7 @@ mod fuzz_regressions;
 mod interrupt;
 mod layers;
 mod maneuver_kinds;
+mod passive_reference;
 mod replay_files;
 mod scene_docs;
 mod snapshot;
