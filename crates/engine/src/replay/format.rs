@@ -319,15 +319,15 @@ impl Replay {
             },
             _ => {
                 let what = if version < FIRST_EMBEDDING_FORMAT {
-                    "has `files`, which"
+                    "has `files`, which only files of format"
                 } else {
-                    "has no `files`, which every"
+                    "has no `files`, which every file of format"
                 };
                 return Err(r.error(
                     header_at,
                     format!(
-                        "the header {what} format {FIRST_EMBEDDING_FORMAT} on has (this file \
-                         says format {version})"
+                        "the header {what} {FIRST_EMBEDDING_FORMAT} on has (this one says \
+                         format {version})"
                     ),
                 ));
             }

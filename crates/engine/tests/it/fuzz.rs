@@ -6,8 +6,9 @@
 //! plans in `examples/sweeps`):
 //! - structure-aware: a valid file with one or more values changed to an extreme, negative, zero,
 //!   huge, non-finite or wrong-typed value, list elements dropped or duplicated, strings made very
-//!   long or given control characters (for replays: the header's JSON mutated, then the file
-//!   rebuilt with valid lengths and checksum, so the mutation reaches the checks behind the frame);
+//!   long or given control characters (for replays: the header's JSON mutated, its list of
+//!   embedded files too, then the file rebuilt with valid lengths and checksum, so the mutation
+//!   reaches the checks behind the frame);
 //! - byte-level: bits flipped, bytes set, inserted, deleted, ranges truncated, duplicated or
 //!   spliced in from another shipped file (for replays also with the checksum recomputed).
 //!
@@ -16,7 +17,8 @@
 //! answer within [`TIME_LIMIT`], at most [`ALLOC_LIMIT_BYTES`] allocated at once (a counting global
 //! allocator in this test binary), and an error that is an error value naming the file and the
 //! field or place. What a reader accepts must also be usable: a scene within the tick limit, a
-//! tire whose Magic Formula is finite over its operating range, a replay whose scenes validate.
+//! tire whose Magic Formula is finite over its operating range, a replay whose scenes validate
+//! and whose embedded files are all there, within their bound and matching their hashes.
 //!
 //! Budget: `TVDSIM_FUZZ_CASES` inputs per harness and kind (default [`DEFAULT_CASES`], a few
 //! seconds in CI); `TVDSIM_FUZZ_SEED` picks another deterministic sequence (default fixed, so a
@@ -29,8 +31,8 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use tvdsim_engine::replay::Replay;
-use tvdsim_engine::scene::{Scene, parse_scene, validate_scene};
+use tvdsim_engine::replay::{Replay, ReplayFiles};
+use tvdsim_engine::scene::{MAX_EMBEDDED_FILE_BYTES, Scene, parse_scene, validate_scene};
 use tvdsim_engine::tire::{MfCoefficients, combined_forces};
 
 /// Inputs per harness and kind without `TVDSIM_FUZZ_CASES`.
@@ -781,6 +783,19 @@ fn check_replay_bytes(b: &[u8]) -> Result<bool, String> {
             }
             if r.sample_every_ticks == 0 {
                 return Err("accepted a sample interval of 0 ticks".into());
+            }
+            // Its files: every one a scene reads embedded, within the bound, matching its hash.
+            if let ReplayFiles::Embedded(files) = &r.files {
+                if let Some(f) = files.first_missing(&r.file_refs()) {
+                    return Err(format!("accepted a replay without {} ({})", f.role, f.path));
+                }
+                for f in &files.files {
+                    if f.bytes.len() > MAX_EMBEDDED_FILE_BYTES
+                        || f.sha256 != tvdsim_engine::files::sha256(&f.bytes)
+                    {
+                        return Err(format!("accepted the embedded file {}", f.path));
+                    }
+                }
             }
             Ok(true)
         }

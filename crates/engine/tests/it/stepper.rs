@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::common::repo;
 
 use tvdsim_engine::replay::{
-    Recording, Replay, ReplayPlugin, first_divergence, resimulate, sample_every_ticks,
+    Recording, Replay, ReplayFiles, ReplayPlugin, first_divergence, resimulate, sample_every_ticks,
 };
 use tvdsim_engine::scene::{ControlMode, Scene, load_scene};
 use tvdsim_engine::sim::{
@@ -653,18 +653,24 @@ fn version_3_replays_read_as_before_and_version_4_refuses_unknown_command_flags(
             .iter()
             .all(|(_, c)| { c.yaw_moment_nm.is_none() && c.drive_torque_nm.is_none() })
     );
-    // written again (version 4), it reads back the same, its records 49 bytes each as before
+    // written again (version 5: the header's list of embedded files, empty for the built-in
+    // tire, is all that is added), it reads back the same drive, its records 49 bytes each as
+    // before
     let new_bytes = old.to_bytes();
-    assert_eq!(&new_bytes[8..12], &4u32.to_le_bytes());
-    assert_eq!(new_bytes.len(), old_bytes.len());
-    assert!(Replay::from_bytes(&new_bytes, Path::new("v4.tvdr")).unwrap() == old);
+    assert_eq!(&new_bytes[8..12], &5u32.to_le_bytes());
+    assert_eq!(new_bytes.len(), old_bytes.len() + br#","files":[]"#.len());
+    let back = Replay::from_bytes(&new_bytes, Path::new("v5.tvdr")).unwrap();
+    assert!(back.segments == old.segments && back.tool_version == old.tool_version);
+    assert_eq!(old.files, ReplayFiles::OnDisk { format_version: 3 });
+    assert_eq!(back.files, ReplayFiles::Embedded(Default::default()));
     // a version 3 file is read as its builds read it: only bits 0 and 1 of the flag byte
     let flag_at = first_command_at(&old_bytes) + 8 + 4 * 8;
     let mut v3 = old_bytes.clone();
     v3[flag_at] |= 0x04;
     with_valid_crc(&mut v3);
     assert!(Replay::from_bytes(&v3, Path::new("v3.tvdr")).unwrap() == old);
-    // in version 4 an unknown bit is refused at its byte
+    // from version 4 on an unknown bit is refused at its byte
+    let flag_at = first_command_at(&new_bytes) + 8 + 4 * 8;
     let mut v4 = new_bytes.clone();
     v4[flag_at] |= 0x10;
     with_valid_crc(&mut v4);
