@@ -1,9 +1,11 @@
 //! SHA-256 (FIPS 180-4, section 6.2), small and dependency-free: the hash a replay records for
 //! every file it embeds, and an MCAP export for every file its run read.
 //!
-//! Why not the `sha2` crate: it would bring seven crates (`digest`, `block-buffer`,
-//! `crypto-common`, `generic-array`, `typenum`, `cpufeatures`, `cfg-if`) for hashing a few
-//! tire files of 10 to 60 KB per replay, where speed does not matter. The algorithm is the
+//! Why not the `sha2` crate (0.10, MSRV 1.41): it would bring five crates new to the workspace's
+//! tree (`sha2`, `digest`, `block-buffer`, `crypto-common`, `generic-array`; its `cpufeatures`,
+//! `typenum` and `cfg-if` are in it already), and into the bottom crate, which imports only
+//! `std` and `crc32fast`, for hashing a few tire files of 10 to 60 KB per replay, where speed
+//! does not matter. The algorithm is the
 //! standard's, word for word; the tests hold it to the standard's own examples (FIPS 180-4's
 //! example vectors as NIST publishes them, "SHA256.pdf" of the Cryptographic Standards and
 //! Guidelines' examples) and to a block boundary, and `tests/it/mcap.rs` compares it with
