@@ -12,7 +12,7 @@ use super::plugin::{LeanRapier, SimPlugin, deterministic_schedules};
 use super::settings::{SimClock, SimSettings};
 use super::stop::SimStatus;
 use super::telemetry::Telemetry;
-use crate::scene::{Scene, TireSpec};
+use crate::scene::{Disk, FileSource, Scene, TireSpec};
 use crate::tire::TireModel;
 use crate::vehicle::{Axle, Car};
 
@@ -24,9 +24,15 @@ pub(super) const CHUNK: Duration = Duration::from_millis(100);
 /// [`crate::scene::TireSpec::for_axle`]; one tire for both is read once), vehicle, driveline and
 /// yaw controller.
 pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
-    let front = axle_tire(&scene.tire.for_axle(Axle::Front))?;
+    build_car_with(scene, &Disk)
+}
+
+/// [`build_car`] with the scene's files read from `files` ([`crate::scene::scene_files`] lists
+/// them): a replay's embedded copies, so re-simulation opens no path the replay names.
+pub fn build_car_with(scene: &Scene, files: &dyn FileSource) -> anyhow::Result<Car> {
+    let front = axle_tire(&scene.tire.for_axle(Axle::Front), files)?;
     let rear = if scene.tire.is_per_axle() {
-        axle_tire(&scene.tire.for_axle(Axle::Rear))?
+        axle_tire(&scene.tire.for_axle(Axle::Rear), files)?
     } else {
         front.clone()
     };
@@ -37,10 +43,10 @@ pub fn build_car(scene: &Scene) -> anyhow::Result<Car> {
 }
 
 /// One axle's tire model from its single-tire spec (the built-in set, or the .tir file, already
-/// resolved by [`crate::scene::load_scene`] against the scene file's folder, with the scene's
-/// scaling factors: [`TireSpec::coefficients`]).
-pub fn axle_tire(spec: &TireSpec) -> anyhow::Result<TireModel> {
-    Ok(TireModel::new(spec.coefficients()?))
+/// resolved by [`crate::scene::load_scene`] against the scene file's folder and read from `files`,
+/// with the scene's scaling factors: [`TireSpec::coefficients_from`]).
+pub fn axle_tire(spec: &TireSpec, files: &dyn FileSource) -> anyhow::Result<TireModel> {
+    Ok(TireModel::new(spec.coefficients_from(files)?))
 }
 
 /// Builds the headless app for a scene (not yet updated). `setup` adds to it before it is finished:

@@ -13,6 +13,8 @@ mod fuzz_regressions;
 mod interrupt;
 mod layers;
 mod maneuver_kinds;
+mod passive_reference;
+mod replay_files;
 mod scene_docs;
 mod snapshot;
 mod stepper;
