@@ -194,8 +194,10 @@ mod tests {
         s.tire.file = Some("/x/shared.tir".into());
         s.tire.front.file = Some("/x/shared.tir".into());
         s.tire.rear.file = Some("/x/rear.tir".into());
-        let listed: Vec<(String, String)> =
-            scene_files(&s).into_iter().map(|f| (f.role, f.path)).collect();
+        let listed: Vec<(String, String)> = scene_files(&s)
+            .into_iter()
+            .map(|f| (f.role, f.path))
+            .collect();
         assert_eq!(
             listed,
             [
