@@ -62,6 +62,10 @@ pub(crate) struct ManeuversArgs {
     /// Only this surface (dry, wet, snow, ice, split_mu) instead of each maneuver's own set.
     #[arg(long)]
     pub(crate) surface: Option<String>,
+    /// The car: a preset of `vehicles/` (bmw_320i, ...) or a vehicle file's path (default: the
+    /// paper's car).
+    #[arg(long)]
+    pub(crate) vehicle: Option<String>,
     /// Print the JSON array of results instead of the tables.
     #[arg(long)]
     pub(crate) json: bool,

@@ -4,7 +4,10 @@
 use super::Exit;
 use super::args::ManeuversArgs;
 use crate::driveline::DrivelineKind;
+use std::path::Path;
+
 use crate::maneuvers::{Maneuver, SuiteOptions, run_suite, tables};
+use crate::scene::{VehicleFile, find_preset, load_vehicle_file};
 use crate::vehicle::SurfaceSpec;
 
 /// Bad names exit 2 before anything runs; a suite that cannot write its files exits 1.
@@ -35,11 +38,16 @@ pub(super) fn run(args: &ManeuversArgs) -> Result<(), Exit> {
             SurfaceSpec::names().join(", ")
         )));
     }
+    let car = match &args.vehicle {
+        None => VehicleFile::default(),
+        Some(v) => car(v)?,
+    };
     let rows = run_suite(&SuiteOptions {
         maneuvers,
         drivelines,
         surface: args.surface.clone(),
         out_dir: args.out.clone(),
+        car,
     })?;
     if args.json {
         let text = serde_json::to_string_pretty(&rows).map_err(|e| Exit::Failure(e.to_string()))?;
@@ -52,4 +60,20 @@ pub(super) fn run(args: &ManeuversArgs) -> Result<(), Exit> {
         );
     }
     Ok(())
+}
+
+/// `--vehicle`: a preset's name (looked up from the working folder, see `scene::presets_dir`),
+/// else a vehicle file's path; neither, or a bad file, exits 2 naming what is allowed.
+fn car(v: &str) -> Result<VehicleFile, Exit> {
+    let file = match find_preset(v, Path::new("")) {
+        Ok(f) => f,
+        Err(_) if Path::new(v).is_file() => v.into(),
+        Err(allowed) => {
+            return Err(Exit::Usage(format!(
+                "--vehicle {v}: not a preset nor a vehicle file; allowed: {allowed}, or a vehicle \
+                 file's path"
+            )));
+        }
+    };
+    load_vehicle_file(&file).map_err(|e| Exit::Usage(format!("--vehicle {v}: {e}")))
 }

@@ -11,6 +11,7 @@
 //! the sine with dwell runs 1.5 A to the last amplitude in steps of 0.5 A, both directions; the lane
 //! change steps its entry speed.
 
+mod lane_change;
 mod plan;
 mod plots;
 mod table;

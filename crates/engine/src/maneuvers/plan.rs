@@ -2,20 +2,19 @@
 //! cores, and the rows they give.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::plots::{PlotRun, write_plots};
-use crate::analysis::maneuver::{
-    DISPLACEMENT_FROM_A, SineWithDwellMetrics, double_lane_change_pass, sine_with_dwell_pass,
-};
+use crate::analysis::maneuver::{DISPLACEMENT_FROM_A, SineWithDwellMetrics, sine_with_dwell_pass};
 use crate::analysis::{MetricMap, RunResult, circle_duration_s, run_scene};
 use crate::driveline::{DrivelineKind, DrivelineSpec};
 use crate::files::{Existing, write_atomic};
 use crate::scene::{
     DoubleLaneChange, ManeuverKind, Scene, SineWithDwell, SlowlyIncreasingSteer, SteadyCircle,
-    SteerDirection, StepSteer, launch_distance_m, min_launch_s,
+    SteerDirection, StepSteer, VehicleFile, launch_distance_m, min_launch_s,
 };
 use crate::vehicle::{ControlMode, SurfaceSpec};
 
@@ -90,6 +89,9 @@ pub struct SuiteOptions {
     pub surface: Option<String>,
     /// Folder for the CSVs and PNGs.
     pub out_dir: PathBuf,
+    /// The car and its tire (`VehicleFile::default()`: the paper's car with the built-in tire;
+    /// `tvdsim maneuvers --vehicle` a preset's).
+    pub car: VehicleFile,
 }
 
 /// One result of the suite: a JSON object of `tvdsim maneuvers --json`.
@@ -122,24 +124,25 @@ pub struct Row {
 
 /// One run of the plan.
 #[derive(Debug, Clone)]
-struct Job {
+pub(super) struct Job {
     maneuver: Maneuver,
     driveline: DrivelineKind,
     controlled: bool,
     surface: String,
-    kind: ManeuverKind,
+    pub(super) kind: ManeuverKind,
     duration_s: f64,
     /// The target gradient for a controlled run (the passive car's, measured).
     gradient_deg_per_g: Option<f64>,
     /// Sine: amplitude over A.
     amplitude_over_a: Option<f64>,
     tag: String,
+    car: Arc<VehicleFile>,
 }
 
 /// What a run left: its metrics, CSV path and, for the plotted maneuvers, its history.
-struct Done {
+pub(super) struct Done {
     job: Job,
-    metrics: Result<MetricMap, String>,
+    pub(super) metrics: Result<MetricMap, String>,
     csv: Option<String>,
     plot: Option<PlotRun>,
 }
@@ -160,6 +163,8 @@ fn scene_of(job: &Job) -> anyhow::Result<Scene> {
         ),
         driveline: DrivelineSpec::default_for(job.driveline),
         duration_s: job.duration_s,
+        vehicle: job.car.vehicle.clone(),
+        tire: job.car.tire.clone(),
         ..Scene::default()
     };
     s.surface = SurfaceSpec::named(&job.surface)
@@ -194,7 +199,7 @@ fn file_stem(name: &str) -> String {
     crate::files::safe_file_stem(name)
 }
 
-fn run_job(job: Job, out_dir: &Path, keep_history: bool) -> Done {
+pub(super) fn run_job(job: Job, out_dir: &Path, keep_history: bool) -> Done {
     let result = scene_of(&job).and_then(|s| run_scene(&s, |_| {}));
     match result {
         Err(e) => Done {
@@ -256,7 +261,7 @@ pub fn sine_amplitudes_deg(a_deg: f64) -> Vec<f64> {
     out
 }
 
-fn metric(m: &Result<MetricMap, String>, name: &str) -> Option<f64> {
+pub(super) fn metric(m: &Result<MetricMap, String>, name: &str) -> Option<f64> {
     m.as_ref().ok().and_then(|m| m.get(name).copied().flatten())
 }
 
@@ -269,6 +274,7 @@ pub fn run_suite(opts: &SuiteOptions) -> anyhow::Result<Vec<Row>> {
             None => m.default_surfaces().iter().map(|s| s.to_string()).collect(),
         }
     };
+    let car = Arc::new(opts.car.clone());
     let job = |maneuver, driveline, controlled, surface: &str, kind, duration_s| Job {
         maneuver,
         driveline,
@@ -279,6 +285,7 @@ pub fn run_suite(opts: &SuiteOptions) -> anyhow::Result<Vec<Row>> {
         gradient_deg_per_g: None,
         amplitude_over_a: None,
         tag: String::new(),
+        car: Arc::clone(&car),
     };
     let circle = SteadyCircle::default();
     let circle_s = circle_duration_s(&circle);
@@ -450,7 +457,9 @@ pub fn run_suite(opts: &SuiteOptions) -> anyhow::Result<Vec<Row>> {
                 }
                 done.extend(run_all(jobs, &opts.out_dir, true));
             }
-            Maneuver::DoubleLaneChange => done.extend(lane_change(jobs, &opts.out_dir)),
+            Maneuver::DoubleLaneChange => {
+                done.extend(super::lane_change::lane_change(jobs, &opts.out_dir))
+            }
             _ => done.extend(run_all(jobs, &opts.out_dir, m == Maneuver::SteadyCircle)),
         }
         for (d, controlled, surface, note) in missing {
@@ -486,53 +495,6 @@ pub fn run_suite(opts: &SuiteOptions) -> anyhow::Result<Vec<Row>> {
     });
     write_plots(&opts.out_dir, &all_plots)?;
     Ok(rows)
-}
-
-/// The lane change for each job: entry speeds stepped up until a cone falls; the row is the last
-/// speed with none down (the metrics of that run, `max_entry_speed_kmh` added).
-fn lane_change(jobs: Vec<Job>, out_dir: &Path) -> Vec<Done> {
-    jobs.into_par_iter()
-        .map(|job| {
-            let (lo, hi) = LANE_CHANGE_SPEEDS_KMH;
-            let mut best: Option<(f64, Done)> = None;
-            let mut last = None;
-            let mut v = lo;
-            while v <= hi + 1e-9 {
-                let mut j = job.clone();
-                if let ManeuverKind::DoubleLaneChange(k) = &mut j.kind {
-                    k.entry_speed_kmh = v;
-                }
-                let d = run_job(j, out_dir, false);
-                let cones = metric(&d.metrics, "cones_down");
-                // A run counts only if the car reached the course (crossed its entry gate): a car
-                // that spun before it has knocked no cone and passed nothing.
-                let entered = metric(&d.metrics, "entry_speed_kmh").is_some();
-                match cones {
-                    Some(c) if entered && double_lane_change_pass(c as u32) => best = Some((v, d)),
-                    _ => {
-                        last = Some(d);
-                        break;
-                    }
-                }
-                v += LANE_CHANGE_SPEED_STEP_KMH;
-            }
-            match (best, last) {
-                (Some((v, mut d)), _) => {
-                    if let Ok(m) = &mut d.metrics {
-                        m.insert("max_entry_speed_kmh".into(), Some(v));
-                    }
-                    d
-                }
-                (None, Some(mut d)) => {
-                    if let Ok(m) = &mut d.metrics {
-                        m.insert("max_entry_speed_kmh".into(), None);
-                    }
-                    d
-                }
-                (None, None) => run_job(job, out_dir, false),
-            }
-        })
-        .collect()
 }
 
 fn row_of(x: Done) -> Row {

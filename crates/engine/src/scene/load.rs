@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 use ron::Options;
 use ron::extensions::Extensions;
 
+use super::finite::check_finite;
 use super::positions::Lexed;
+use super::preset;
 use super::schema::Scene;
 use super::validate::{FieldError, validate_scene};
 use crate::tire::TirError;
@@ -148,15 +150,26 @@ pub(crate) fn text_size(text: &str, path: &Path) -> Result<(), SceneError> {
     })
 }
 
+/// Parses the lexed scene text; a vehicle preset or file it names is read (relative to `path`'s
+/// folder) and the vehicle fields it writes put over it (see [`super::preset`]).
 fn parse_lexed(lexed: &Lexed<'_>, path: &Path) -> Result<Scene, SceneError> {
+    let vehicle_ref = preset::vehicle_ref(lexed, path)?;
+    let blanked = vehicle_ref.as_ref().map(|r| Lexed::new(&r.text));
+    let text = blanked.as_ref().unwrap_or(lexed);
     let mut scene: Scene = ron_options()
-        .from_str(&lexed.rewritten)
-        .map_err(|e| lexed.ron_error(&e, path))?;
+        .from_str(&text.rewritten)
+        .map_err(|e| text.ron_error(&e, path))?;
     if scene.name.is_empty()
         && let Some(stem) = path.file_stem()
     {
         scene.name = stem.to_string_lossy().into_owned();
     }
-    validate_scene(&scene).map_err(|e| lexed.field_error(e, path))?;
+    if let Some(r) = &vehicle_ref {
+        // The overlay goes through JSON, which has no non-finite numbers: find them first.
+        check_finite(&scene).map_err(|e| text.field_error(e, path))?;
+        let car = preset::resolve(r, (&scene.vehicle, &scene.tire), lexed, text, path)?;
+        (scene.vehicle, scene.tire) = (car.vehicle, car.tire);
+    }
+    validate_scene(&scene).map_err(|e| text.field_error(e, path))?;
     Ok(scene)
 }

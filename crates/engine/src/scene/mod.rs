@@ -4,7 +4,8 @@
 //! ranges, `finite` the walk that finds non-finite numbers, `positions` the light RON lexer that
 //! places every error at its file:line:col and field, `hints` what a field allows, `driveline`
 //! the driveline's kind-first syntax and its old form, `tire` the tire a scene names (its
-//! scaling factors, and the warnings for a tire that does not fit the car).
+//! scaling factors, and the warnings for a tire that does not fit the car), `preset` the vehicle
+//! presets and vehicle files a scene's `vehicle` may name.
 
 mod course;
 mod driveline;
@@ -13,6 +14,7 @@ mod hints;
 mod load;
 mod maneuvers;
 mod positions;
+mod preset;
 mod schema;
 mod tire;
 mod validate;
@@ -38,6 +40,10 @@ pub use maneuvers::{
     DoubleLaneChange, LAUNCH_ACCEL_MPS2, LAUNCH_SETTLE_S, ManeuverKind, SineWithDwell,
     SlowlyIncreasingSteer, SteadyCircle, SteerDirection, StepSteer, launch_distance_m,
     launch_speed_kmh, min_launch_s,
+};
+pub use preset::{
+    PRESET_FIELD, PRESETS_DIR, VEHICLE_FILE_FIELD, VehicleFile, find_preset, load_vehicle_file,
+    preset_names, presets_dir,
 };
 pub use schema::{
     Expectations, Interpolation, ManeuverSpec, Outcome, OutputSpec, Scene, Schedule, TireSpec,

@@ -199,6 +199,22 @@ impl<'a> Lexed<'a> {
         }
     }
 
+    /// The dotted paths of every field written in the text, in order (`vehicle.suspension`,
+    /// `vehicle.suspension.spring_npm`, ...).
+    pub(super) fn written_paths(&self) -> impl Iterator<Item = &str> {
+        self.fields.iter().map(|f| f.path.as_str())
+    }
+
+    /// The text's characters, and the index of the first character of the field written at
+    /// `path` (its name), if it is written.
+    pub(super) fn field_start(&self, path: &str) -> (&[char], Option<usize>) {
+        let at = self.fields.iter().find(|f| f.path == path).map(|f| {
+            let i = self.pos.partition_point(|q| *q < f.pos);
+            i.min(self.chars.len())
+        });
+        (&self.chars, at)
+    }
+
     fn ident(tokens: &mut Vec<(Pos, Tok)>, ch: &[char], p: Pos, name: String, next: usize) {
         if ch.get(next) == Some(&':') && ch.get(next + 1) != Some(&':') {
             tokens.push((p, Tok::Field(name)));
@@ -427,7 +443,7 @@ fn field_paths(tokens: &[(Pos, Tok)]) -> Vec<FieldAt> {
 }
 
 /// Skips whitespace and comments from `i`; returns the next significant index (or the length).
-fn skip_trivia(ch: &[char], mut i: usize) -> usize {
+pub(super) fn skip_trivia(ch: &[char], mut i: usize) -> usize {
     let n = ch.len();
     loop {
         if i >= n {
@@ -470,7 +486,7 @@ fn skip_block_comment(ch: &[char], mut i: usize) -> usize {
 }
 
 /// From just after the opening quote: returns the index after the closing quote.
-fn skip_string(ch: &[char], mut i: usize) -> usize {
+pub(super) fn skip_string(ch: &[char], mut i: usize) -> usize {
     while i < ch.len() {
         match ch[i] {
             '\\' => i += 2,

@@ -12,6 +12,7 @@ mod fuzz_regressions;
 mod interrupt;
 mod layers;
 mod maneuver_kinds;
+mod presets;
 mod scene_docs;
 mod snapshot;
 mod stepper;
