@@ -9,6 +9,7 @@ mod axles;
 mod bad_input;
 mod cli;
 mod maneuvers;
+mod presets;
 mod mcap;
 mod python;
 mod replay;

@@ -15,7 +15,7 @@ use ron::extensions::Extensions;
 use super::finite::check_finite;
 use super::positions::Lexed;
 use super::preset;
-use super::schema::Scene;
+use super::schema::{Scene, TireSpec};
 use super::validate::{FieldError, validate_scene};
 use crate::tire::TirError;
 use crate::vehicle::Axle;
@@ -95,33 +95,49 @@ pub fn parse_scene_file(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let lexed = Lexed::new(text);
     let scene = parse_lexed(&lexed, path)?;
     let scene = with_files_from(scene, path.parent().unwrap_or(Path::new("")));
+    check_tire_files(&scene.tire, &lexed, path, "the scene file")?;
+    Ok(scene)
+}
+
+/// Reads each tire file `tire` names (the shared one, or each axle's own), as a file of `lexed`
+/// at `path`: a missing, unreadable or unusable one is an error at its field (`tire.file`,
+/// `tire.rear.file`), whose message names the tire's file, line and key; the files are relative
+/// to `relative_to` (what the allowed values say).
+pub(super) fn check_tire_files(
+    tire: &TireSpec,
+    lexed: &Lexed<'_>,
+    path: &Path,
+    relative_to: &str,
+) -> Result<(), SceneError> {
     for axle in Axle::BOTH {
-        let spec = scene.tire.for_axle(axle);
+        let spec = tire.for_axle(axle);
         // One tire for both is read once.
-        if spec.file.is_none() || (axle == Axle::Rear && !scene.tire.is_per_axle()) {
+        if spec.file.is_none() || (axle == Axle::Rear && !tire.is_per_axle()) {
             continue;
         }
         if let Err(e) = spec.coefficients() {
             // An Unsupported error already says what is allowed.
             let allowed = match e {
-                TirError::Unsupported { .. } => "",
-                _ => "a readable MF-Tyre 5.x property file (.tir), relative to the scene file",
+                TirError::Unsupported { .. } => String::new(),
+                _ => format!(
+                    "a readable MF-Tyre 5.x property file (.tir), relative to {relative_to}"
+                ),
             };
             return Err(lexed.field_error(
-                FieldError::new(tire_file_field(&scene, axle), e.to_string(), allowed),
+                FieldError::new(tire_file_field(tire, axle), e.to_string(), allowed),
                 path,
             ));
         }
     }
-    Ok(scene)
+    Ok(())
 }
 
 /// The field that names the tire file of `axle`: the axle's own (`tire.rear.file`) where it
 /// gives one, else the shared `tire.file`.
-fn tire_file_field(scene: &Scene, axle: Axle) -> String {
+fn tire_file_field(tire: &TireSpec, axle: Axle) -> String {
     let own = match axle {
-        Axle::Front => &scene.tire.front,
-        Axle::Rear => &scene.tire.rear,
+        Axle::Front => &tire.front,
+        Axle::Rear => &tire.rear,
     };
     match own.file {
         Some(_) => format!("tire.{axle}.file"),
@@ -133,12 +149,17 @@ fn tire_file_field(scene: &Scene, axle: Axle) -> String {
 /// folder, once and here only: the scene then means the same from any working directory, and a
 /// replay that embeds it re-simulates the same run.
 fn with_files_from(mut scene: Scene, dir: &Path) -> Scene {
-    for (_, f) in scene.tire.files_mut() {
+    tire_files_from(&mut scene.tire, dir);
+    scene
+}
+
+/// `tire`'s relative files (shared and per axle) resolved against `dir`.
+pub(super) fn tire_files_from(tire: &mut TireSpec, dir: &Path) {
+    for (_, f) in tire.files_mut() {
         if Path::new(f.as_str()).is_relative() {
             *f = dir.join(f.as_str()).display().to_string();
         }
     }
-    scene
 }
 
 /// Parses and validates scene text; `path` is used for error messages and the default name (the

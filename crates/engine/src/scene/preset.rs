@@ -20,7 +20,9 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::load::{FILE_FIELD, SceneError, ron_options, text_size};
+use super::load::{
+    FILE_FIELD, SceneError, check_tire_files, ron_options, text_size, tire_files_from,
+};
 use super::positions::{Lexed, skip_string, skip_trivia};
 use super::schema::TireSpec;
 use super::validate::FieldError;
@@ -130,7 +132,7 @@ pub(super) fn resolve(
             path,
         )
     };
-    let leaves = |part: &str| written_leaves(blanked.written_paths(), &format!("{part}."));
+    let leaves = |part: &str| written_leaves(blanked, &format!("{part}."));
     Ok(VehicleFile {
         vehicle: overlay(&base.vehicle, named.0, &leaves("vehicle"))
             .map_err(|e| fail("vehicle", e))?,
@@ -181,20 +183,8 @@ pub fn load_vehicle_file(path: &Path) -> Result<VehicleFile, SceneError> {
             "cannot make the vehicle file's folder absolute: {e}"
         ))
     })?;
-    if let Some(f) = &car.tire.file
-        && Path::new(f).is_relative()
-    {
-        car.tire.file = Some(dir.join(f).display().to_string());
-    }
-    if car.tire.file.is_some()
-        && let Err(e) = car.tire.coefficients()
-    {
-        return Err(at(
-            "tire.file",
-            e.to_string(),
-            "a readable MF-Tyre 5.x property file (.tir), relative to the vehicle file",
-        ));
-    }
+    tire_files_from(&mut car.tire, &dir);
+    check_tire_files(&car.tire, &lexed, path, "the vehicle file")?;
     Ok(car)
 }
 
@@ -304,9 +294,13 @@ fn cut_string_entry(lexed: &Lexed<'_>, field: &str) -> Option<Result<(String, St
 }
 
 /// The innermost written field paths below `prefix` (`suspension.spring_npm`, not
-/// `suspension` too), each split at its dots.
-fn written_leaves<'a>(paths: impl Iterator<Item = &'a str>, prefix: &str) -> Vec<Vec<String>> {
-    let below: Vec<&str> = paths.filter_map(|p| p.strip_prefix(prefix)).collect();
+/// `suspension` too), each split at its dots. A struct written with no fields (`suspension: ()`)
+/// overrides nothing and is left out.
+fn written_leaves(lexed: &Lexed<'_>, prefix: &str) -> Vec<Vec<String>> {
+    let below: Vec<&str> = lexed
+        .written_paths()
+        .filter(|p| p.starts_with(prefix))
+        .collect();
     below
         .iter()
         .filter(|p| {
@@ -314,8 +308,21 @@ fn written_leaves<'a>(paths: impl Iterator<Item = &'a str>, prefix: &str) -> Vec
                 .iter()
                 .any(|q| q.len() > p.len() && q.starts_with(&format!("{p}.")))
         })
-        .map(|p| p.split('.').map(str::to_string).collect())
+        .filter(|p| !is_empty_struct(lexed, p))
+        .map(|p| p[prefix.len()..].split('.').map(str::to_string).collect())
         .collect()
+}
+
+/// Whether the field written at `path` has the value `()`.
+fn is_empty_struct(lexed: &Lexed<'_>, path: &str) -> bool {
+    let (ch, Some(mut i)) = lexed.field_start(path) else {
+        return false;
+    };
+    while i < ch.len() && ch[i] != ':' {
+        i += 1;
+    }
+    let open = skip_trivia(ch, i + 1);
+    ch.get(open) == Some(&'(') && ch.get(skip_trivia(ch, open + 1)) == Some(&')')
 }
 
 /// `base` with the value of each path in `leaves` taken from `named` (through JSON values: the
@@ -333,19 +340,12 @@ fn overlay<T: Serialize + DeserializeOwned>(
     serde_json::from_value(out)
 }
 
-/// Puts `src`'s value at `path` into `dst`. A field `src` does not hold was written as `None`
-/// (left out when serialized), so it is taken out of `dst` too. A struct written with no fields
-/// (`suspension: ()`) overrides nothing: its value is a struct of the same fields as the file's,
-/// and none of them was written.
+/// Puts `src`'s value at `path` into `dst`. A field `src` does not hold was written as its
+/// default and left out when serialized (a `None`, a zero toe), so it is taken out of `dst` too:
+/// it deserializes to that default.
 fn copy_path(dst: &mut Value, src: &Value, path: &[String]) {
     let Some((head, rest)) = path.split_first() else {
-        let same_struct = match (&*dst, src) {
-            (Value::Object(d), Value::Object(s)) => s.len() > 1 && d.keys().eq(s.keys()),
-            _ => false,
-        };
-        if !same_struct {
-            *dst = src.clone();
-        }
+        *dst = src.clone();
         return;
     };
     match (dst, src.get(head.as_str())) {
@@ -364,17 +364,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_innermost_written_paths_are_the_leaves() {
-        let paths = [
-            "name",
-            "vehicle.mass_kg",
-            "vehicle.suspension",
-            "vehicle.suspension.spring_npm",
-            "vehicle.front",
-        ];
-        let leaves = written_leaves(paths.into_iter(), "vehicle.");
+    fn the_innermost_written_paths_are_the_leaves_and_an_empty_struct_none() {
+        let text = "(name: \"x\", vehicle: (mass_kg: 1.0, suspension: (spring_npm: 2.0), \
+                    front: ( /* nothing */ ), rear: (toe_deg: 0.1)))";
+        let lexed = Lexed::new(text);
+        let leaves = written_leaves(&lexed, "vehicle.");
         let joined: Vec<String> = leaves.iter().map(|l| l.join(".")).collect();
-        assert_eq!(joined, ["mass_kg", "suspension.spring_npm", "front"]);
+        assert_eq!(joined, ["mass_kg", "suspension.spring_npm", "rear.toe_deg"]);
     }
 
     #[test]
@@ -392,17 +388,25 @@ mod tests {
         let leaves = vec![
             vec!["mass_kg".to_string()],
             vec!["suspension".to_string(), "spring_npm".to_string()],
-            // written with no fields: overrides nothing
-            vec!["front".to_string()],
         ];
         let mut base_front = base.clone();
         base_front.front.anti_roll_bar_npm = 1234.0;
+        base_front.front.track_m = Some(1.5);
         let v = overlay(&base_front, &named, &leaves).unwrap();
         assert_eq!(v.mass_kg, 1600.0);
         assert_eq!(v.wheelbase_m, 2.9);
         assert_eq!(v.suspension.spring_npm, 30_000.0);
         assert_eq!(v.suspension.damper_nspm, base.suspension.damper_nspm);
         assert_eq!(v.front.anti_roll_bar_npm, 1234.0);
+        assert_eq!(v.front.track_m, Some(1.5));
+        // a field written as its default (left out when serialized) is that default
+        let mut none = named.clone();
+        none.front.track_m = None;
+        let leaf = vec![vec!["front".to_string(), "track_m".to_string()]];
+        assert_eq!(
+            overlay(&base_front, &none, &leaf).unwrap().front.track_m,
+            None
+        );
     }
 
     #[test]
