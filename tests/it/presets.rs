@@ -31,7 +31,9 @@ fn gradient(rows: &[serde_json::Value]) -> f64 {
         .iter()
         .find(|r| r["control"] == "passive")
         .expect("a passive row");
-    r["metrics"]["understeer_gradient_deg_per_g"].as_f64().unwrap()
+    r["metrics"]["understeer_gradient_deg_per_g"]
+        .as_f64()
+        .unwrap()
 }
 
 /// The table of a preset is that car's: the Ford Escort (62 % on its front axle) understeers more
@@ -50,10 +52,21 @@ fn the_maneuver_table_of_a_preset_is_that_cars() {
 
 #[test]
 fn an_unknown_preset_exits_2_listing_the_presets() {
-    let o = tvdsim(&["maneuvers", "--vehicle", "bmw_330i", "--out", "/nonexistent/never"]);
+    let o = tvdsim(&[
+        "maneuvers",
+        "--vehicle",
+        "bmw_330i",
+        "--out",
+        "/nonexistent/never",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    for want in ["--vehicle bmw_330i", "bmw_320i", "chrono_sedan", "vw_vanagon"] {
+    for want in [
+        "--vehicle bmw_330i",
+        "bmw_320i",
+        "chrono_sedan",
+        "vw_vanagon",
+    ] {
         assert!(err.contains(want), "{err}");
     }
 }
@@ -63,7 +76,13 @@ fn a_bad_vehicle_file_exits_2_at_its_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let car = dir.path().join("car.ron");
     std::fs::write(&car, "(\n  vehicle: (\n    cg_height_m: -1.0,\n  ),\n)").unwrap();
-    let o = tvdsim(&["maneuvers", "--vehicle", car.to_str().unwrap(), "--out", "/nonexistent/never"]);
+    let o = tvdsim(&[
+        "maneuvers",
+        "--vehicle",
+        car.to_str().unwrap(),
+        "--out",
+        "/nonexistent/never",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -73,14 +92,35 @@ fn a_bad_vehicle_file_exits_2_at_its_line_and_column() {
     // the same file named by a scene
     let scene = dir.path().join("s.ron");
     std::fs::write(&scene, "(vehicle: (file: \"car.ron\"))").unwrap();
-    let o = tvdsim(&["run", scene.to_str().unwrap(), "--out", dir.path().to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = tvdsim(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("car.ron:3:5: field vehicle.cg_height_m"), "{err}");
+    assert!(
+        err.contains("car.ron:3:5: field vehicle.cg_height_m"),
+        "{err}"
+    );
     // and an unknown preset in a scene, at the scene's line and column
     std::fs::write(&scene, "(\n vehicle: (preset: \"nope\"),\n)").unwrap();
-    let o = tvdsim(&["run", scene.to_str().unwrap(), "--out", dir.path().to_str().unwrap()]);
+    let o = tvdsim(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("s.ron:2:12: field vehicle.preset: unknown preset `nope`"), "{err}");
+    assert!(
+        err.contains("s.ron:2:12: field vehicle.preset: unknown preset `nope`"),
+        "{err}"
+    );
 }
