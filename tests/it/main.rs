@@ -11,6 +11,7 @@ mod cli;
 mod fmu;
 mod maneuvers;
 mod mcap;
+mod presets;
 mod python;
 mod replay;
 mod replay_files;

@@ -12,8 +12,10 @@ use std::path::{Path, PathBuf};
 use ron::Options;
 use ron::extensions::Extensions;
 
+use super::finite::check_finite;
 use super::positions::Lexed;
-use super::schema::Scene;
+use super::preset;
+use super::schema::{Scene, TireSpec};
 use super::validate::{FieldError, validate_scene};
 use crate::tire::TirError;
 use crate::vehicle::Axle;
@@ -93,33 +95,49 @@ pub fn parse_scene_file(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let lexed = Lexed::new(text);
     let scene = parse_lexed(&lexed, path)?;
     let scene = with_files_from(scene, path.parent().unwrap_or(Path::new("")));
+    check_tire_files(&scene.tire, &lexed, path, "the scene file")?;
+    Ok(scene)
+}
+
+/// Reads each tire file `tire` names (the shared one, or each axle's own), as a file of `lexed`
+/// at `path`: a missing, unreadable or unusable one is an error at its field (`tire.file`,
+/// `tire.rear.file`), whose message names the tire's file, line and key; the files are relative
+/// to `relative_to` (what the allowed values say).
+pub(super) fn check_tire_files(
+    tire: &TireSpec,
+    lexed: &Lexed<'_>,
+    path: &Path,
+    relative_to: &str,
+) -> Result<(), SceneError> {
     for axle in Axle::BOTH {
-        let spec = scene.tire.for_axle(axle);
+        let spec = tire.for_axle(axle);
         // One tire for both is read once.
-        if spec.file.is_none() || (axle == Axle::Rear && !scene.tire.is_per_axle()) {
+        if spec.file.is_none() || (axle == Axle::Rear && !tire.is_per_axle()) {
             continue;
         }
         if let Err(e) = spec.coefficients() {
             // An Unsupported error already says what is allowed.
             let allowed = match e {
-                TirError::Unsupported { .. } => "",
-                _ => "a readable MF-Tyre 5.x property file (.tir), relative to the scene file",
+                TirError::Unsupported { .. } => String::new(),
+                _ => format!(
+                    "a readable MF-Tyre 5.x property file (.tir), relative to {relative_to}"
+                ),
             };
             return Err(lexed.field_error(
-                FieldError::new(tire_file_field(&scene, axle), e.to_string(), allowed),
+                FieldError::new(tire_file_field(tire, axle), e.to_string(), allowed),
                 path,
             ));
         }
     }
-    Ok(scene)
+    Ok(())
 }
 
 /// The field that names the tire file of `axle`: the axle's own (`tire.rear.file`) where it
 /// gives one, else the shared `tire.file`.
-fn tire_file_field(scene: &Scene, axle: Axle) -> String {
+fn tire_file_field(tire: &TireSpec, axle: Axle) -> String {
     let own = match axle {
-        Axle::Front => &scene.tire.front,
-        Axle::Rear => &scene.tire.rear,
+        Axle::Front => &tire.front,
+        Axle::Rear => &tire.rear,
     };
     match own.file {
         Some(_) => format!("tire.{axle}.file"),
@@ -131,12 +149,17 @@ fn tire_file_field(scene: &Scene, axle: Axle) -> String {
 /// folder, once and here only: the scene then means the same from any working directory, and a
 /// replay that embeds it re-simulates the same run.
 fn with_files_from(mut scene: Scene, dir: &Path) -> Scene {
-    for (_, f) in scene.tire.files_mut() {
+    tire_files_from(&mut scene.tire, dir);
+    scene
+}
+
+/// `tire`'s relative files (shared and per axle) resolved against `dir`.
+pub(super) fn tire_files_from(tire: &mut TireSpec, dir: &Path) {
+    for (_, f) in tire.files_mut() {
         if Path::new(f.as_str()).is_relative() {
             *f = dir.join(f.as_str()).display().to_string();
         }
     }
-    scene
 }
 
 /// Parses and validates scene text; `path` is used for error messages and the default name (the
@@ -164,15 +187,26 @@ pub(crate) fn text_size(text: &str, path: &Path) -> Result<(), SceneError> {
     })
 }
 
+/// Parses the lexed scene text; a vehicle preset or file it names is read (relative to `path`'s
+/// folder) and the vehicle fields it writes put over it (see [`super::preset`]).
 fn parse_lexed(lexed: &Lexed<'_>, path: &Path) -> Result<Scene, SceneError> {
+    let vehicle_ref = preset::vehicle_ref(lexed, path)?;
+    let blanked = vehicle_ref.as_ref().map(|r| Lexed::new(&r.text));
+    let text = blanked.as_ref().unwrap_or(lexed);
     let mut scene: Scene = ron_options()
-        .from_str(&lexed.rewritten)
-        .map_err(|e| lexed.ron_error(&e, path))?;
+        .from_str(&text.rewritten)
+        .map_err(|e| text.ron_error(&e, path))?;
     if scene.name.is_empty()
         && let Some(stem) = path.file_stem()
     {
         scene.name = stem.to_string_lossy().into_owned();
     }
-    validate_scene(&scene).map_err(|e| lexed.field_error(e, path))?;
+    if let Some(r) = &vehicle_ref {
+        // The overlay goes through JSON, which has no non-finite numbers: find them first.
+        check_finite(&scene).map_err(|e| text.field_error(e, path))?;
+        let car = preset::resolve(r, (&scene.vehicle, &scene.tire), lexed, text, path)?;
+        (scene.vehicle, scene.tire) = (car.vehicle, car.tire);
+    }
+    validate_scene(&scene).map_err(|e| text.field_error(e, path))?;
     Ok(scene)
 }

@@ -5,7 +5,8 @@
 //! places every error at its file:line:col and field, `hints` what a field allows, `driveline`
 //! the driveline's kind-first syntax and its old form, `tire` the tire a scene names (its
 //! scaling factors, and the warnings for a tire that does not fit the car), `files` the files a
-//! scene reads ([`scene_files`]) and where their text comes from ([`FileSource`]).
+//! scene reads ([`scene_files`]) and where their text comes from ([`FileSource`]), `preset` the
+//! vehicle presets and vehicle files a scene's `vehicle` may name.
 
 mod course;
 mod driveline;
@@ -15,6 +16,7 @@ mod hints;
 mod load;
 mod maneuvers;
 mod positions;
+mod preset;
 mod schema;
 mod tire;
 mod validate;
@@ -44,6 +46,10 @@ pub use maneuvers::{
     DoubleLaneChange, LAUNCH_ACCEL_MPS2, LAUNCH_SETTLE_S, ManeuverKind, SineWithDwell,
     SlowlyIncreasingSteer, SteadyCircle, SteerDirection, StepSteer, launch_distance_m,
     launch_speed_kmh, min_launch_s,
+};
+pub use preset::{
+    PRESET_FIELD, PRESETS_DIR, VEHICLE_FILE_FIELD, VehicleFile, find_preset, load_vehicle_file,
+    preset_names, presets_dir,
 };
 pub use schema::{
     Expectations, Interpolation, ManeuverSpec, Outcome, OutputSpec, Scene, Schedule, TireSpec,

@@ -14,6 +14,7 @@ mod interrupt;
 mod layers;
 mod maneuver_kinds;
 mod passive_reference;
+mod presets;
 mod replay_files;
 mod scene_docs;
 mod snapshot;
