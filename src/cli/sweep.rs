@@ -7,8 +7,7 @@ use super::Exit;
 use super::args::{SweepAction, SweepArgs, SweepMergeArgs, SweepPlotArgs, SweepRunArgs};
 use super::output::json_line;
 use crate::sweep::{
-    PlanRecord, ResultRow, Shard, SweepDir, SweepPoint, coverage, index_ranges, load_plan,
-    run_shard,
+    PlanRecord, ResultRow, Shard, SweepDir, SweepPlan, coverage, index_ranges, load_plan, run_shard,
 };
 
 /// Dispatches to the subcommand, or runs the plan.
@@ -20,12 +19,25 @@ pub(super) fn run(args: &SweepArgs) -> Result<(), Exit> {
     }
 }
 
-/// The points of a plan file, or the plan's error (bad input: exit 2 with file:line:column).
-fn expand(plan_file: &Path) -> Result<(PlanRecord, Vec<SweepPoint>), Exit> {
-    let plan = load_plan(plan_file).map_err(|e| Exit::Usage(e.to_string()))?;
-    let points = plan.points().map_err(|e| Exit::Usage(e.to_string()))?;
-    let record = PlanRecord::new(plan_file, plan.parameter_paths(), &points);
-    Ok((record, points))
+/// A plan file read, or its error (bad input: exit 2 with file:line:column).
+fn read_plan(plan_file: &Path) -> Result<SweepPlan, Exit> {
+    load_plan(plan_file).map_err(|e| Exit::Usage(e.to_string()))
+}
+
+/// Prints each point of the plan as it is built (index, hash, values), holding one at a time.
+fn list(plan: &SweepPlan) -> Result<(), Exit> {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let broken = |e: std::io::Error| Exit::Failure(format!("standard output: {e}"));
+    for p in plan.stream() {
+        let p = p.map_err(|e| Exit::Usage(e.to_string()))?;
+        write!(out, "{} {}", p.index, p.hash).map_err(broken)?;
+        for (k, v) in &p.values {
+            write!(out, " {k}={v}").map_err(broken)?;
+        }
+        writeln!(out).map_err(broken)?;
+    }
+    out.flush().map_err(broken)
 }
 
 /// This process's shard: `--shard`, else the cluster's job index, else the whole sweep.
@@ -44,14 +56,14 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
             "tvdsim sweep: name a plan file (tvdsim sweep PLAN.sweep.ron), or merge / plot".into(),
         ));
     };
-    let (record, points) = expand(plan_file)?;
+    let plan = read_plan(plan_file)?;
     if args.list {
-        for p in &points {
-            let values: Vec<String> = p.values.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            println!("{} {} {}", p.index, p.hash, values.join(" "));
-        }
-        return Ok(());
+        return list(&plan);
     }
+    // Two passes over the points, each building one scene at a time: the record first (every
+    // point's index, hash and values, which plan.json holds before anything runs), then the runs.
+    let record = PlanRecord::from_stream(plan_file, plan.parameter_paths(), plan.stream())
+        .map_err(|e| Exit::Usage(e.to_string()))?;
     let shard = shard_of(args)?;
     let out = args.out.clone().unwrap_or_else(|| default_out(plan_file));
     let dir = SweepDir::new(&out);
@@ -65,18 +77,20 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
     dir.write_plan(&record)
         .map_err(|e| Exit::Usage(crate::files::error_chain(&*e)))?;
     let bar = progress_bar(args.json);
-    let (shard_run, new_rows) = run_shard(&points, shard, &dir, args.resume, |done, total| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    })?;
+    let shard_run = run_shard(
+        &record,
+        plan.stream(),
+        shard,
+        &dir,
+        args.resume,
+        |done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        },
+    )?;
     bar.finish_and_clear();
-    let rtf = shard_run.real_time_factor_per_core(&new_rows);
-    let failed: Vec<usize> = shard_run
-        .rows
-        .iter()
-        .filter(|r| r.failed())
-        .map(|r| r.index)
-        .collect();
+    let rtf = shard_run.real_time_factor_per_core();
+    let failed = &shard_run.failed;
     let results = if shard == Shard::ALL {
         Some(write_results(&dir, &record, &dir.read_rows()?)?)
     } else {
@@ -86,8 +100,8 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
         let v = serde_json::json!({
             "dir": out.display().to_string(),
             "shard": shard.to_string(),
-            "points": points.len(),
-            "shard_points": shard_run.rows.len(),
+            "points": record.points.len(),
+            "shard_points": shard_run.shard_points,
             "ran": shard_run.ran,
             "resumed": shard_run.resumed,
             "failed": failed,
@@ -98,8 +112,8 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
     } else {
         eprintln!(
             "shard {shard}: {} of {} points ({} run now, {} resumed){}",
-            shard_run.rows.len(),
-            points.len(),
+            shard_run.shard_points,
+            record.points.len(),
             shard_run.ran,
             shard_run.resumed,
             rtf.map_or(String::new(), |r| format!("; {r:.0}x real time per core")),
@@ -118,7 +132,7 @@ fn run_plan(args: &SweepRunArgs) -> Result<(), Exit> {
     } else {
         Err(Exit::Failure(format!(
             "points {} could not run (their error is in results.csv)",
-            index_ranges(&failed)
+            index_ranges(failed)
         )))
     }
 }

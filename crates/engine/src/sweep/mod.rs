@@ -12,7 +12,9 @@
 //!
 //! A plan is read by [`load_plan`] (or [`parse_plan`]) into a [`SweepPlan`], whose
 //! [`points`](SweepPlan::points) are the expanded [`SweepPoint`]s; a mistake is a [`PlanError`]
-//! at the plan's line and column.
+//! at the plan's line and column. [`stream`](SweepPlan::stream) gives the same points one at a
+//! time, each scene built when it is asked for: `tvdsim sweep` holds no more scenes than it runs
+//! at once, whatever the plan's size.
 //!
 //! RON, read like the scenes (`ron_options`: `Some` may be left out). The smallest plan:
 //!
@@ -81,7 +83,9 @@ mod text;
 #[cfg(test)]
 mod tests;
 
-pub use plan::{Combine, Distribution, MAX_POINTS, PlanError, SweepPlan, load_plan, parse_plan};
+pub use plan::{
+    Combine, Distribution, MAX_POINTS, PlanError, PointStream, SweepPlan, load_plan, parse_plan,
+};
 pub use plot::{PlotAxes, ResultsTable, plot_results, read_results};
 pub use point::{ParameterValue, SweepPoint, scene_hash};
 pub use run::{ShardRun, run_points, run_shard};

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use serde::{Deserialize, Serialize};
 
+use super::plan::PlanError;
 use super::point::{ParameterValue, SweepPoint};
 use super::shard::Shard;
 use super::table::{ResultRow, results_csv};
@@ -51,14 +52,35 @@ impl PlanRecord {
         Self {
             plan: plan.display().to_string(),
             parameters,
+            points: points.iter().map(PlannedPoint::of).collect(),
+        }
+    }
+
+    /// The record of a plan's points as they come ([`crate::sweep::SweepPlan::stream`]), each
+    /// point's scene dropped as soon as its entry is made; the first point that could not be
+    /// built is the error.
+    pub fn from_stream(
+        plan: &Path,
+        parameters: Vec<String>,
+        points: impl IntoIterator<Item = Result<SweepPoint, PlanError>>,
+    ) -> Result<Self, PlanError> {
+        Ok(Self {
+            plan: plan.display().to_string(),
+            parameters,
             points: points
-                .iter()
-                .map(|p| PlannedPoint {
-                    index: p.index,
-                    hash: p.hash.clone(),
-                    values: p.values.clone(),
-                })
-                .collect(),
+                .into_iter()
+                .map(|p| p.map(|p| PlannedPoint::of(&p)))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+}
+
+impl PlannedPoint {
+    fn of(p: &SweepPoint) -> Self {
+        Self {
+            index: p.index,
+            hash: p.hash.clone(),
+            values: p.values.clone(),
         }
     }
 }
@@ -117,9 +139,9 @@ impl SweepDir {
             }
             return Ok(());
         }
-        let text = serde_json::to_string_pretty(record)?;
+        // Written as it is serialized: a large plan's record is not held twice.
         let written = write_atomic(&self.plan_file(), Existing::Refuse, |w| {
-            w.write_all(text.as_bytes())?;
+            serde_json::to_writer_pretty(&mut *w, record)?;
             w.write_all(b"\n")
         });
         match written {

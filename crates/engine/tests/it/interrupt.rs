@@ -8,7 +8,9 @@ use crate::common::repo;
 use tvdsim_engine::analysis::{RunResult, run_scene, run_scenes};
 use tvdsim_engine::scene::{Scene, load_scene};
 use tvdsim_engine::sim::{Interrupt, Interrupted};
-use tvdsim_engine::sweep::{Shard, SweepDir, parse_plan, results_csv, run_points, run_shard};
+use tvdsim_engine::sweep::{
+    PlanRecord, Shard, SweepDir, parse_plan, results_csv, run_points, run_shard,
+};
 
 /// The brake-only turn for an hour of simulated time (minutes of wall time if it ran).
 fn hour_long() -> Scene {
@@ -106,11 +108,33 @@ fn run_points_gives_the_rows_a_sweep_folder_gets() {
     let in_memory = run_points(&points).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let dir = SweepDir::new(tmp.path().join("s"));
-    let (shard, _) = run_shard(&points, Shard::ALL, &dir, false, |_, _| {}).unwrap();
+    let record =
+        PlanRecord::from_stream(plan.path(), plan.parameter_paths(), plan.stream()).unwrap();
+    assert_eq!(
+        record,
+        PlanRecord::new(plan.path(), plan.parameter_paths(), &points)
+    );
+    let run = run_shard(&record, plan.stream(), Shard::ALL, &dir, false, |_, _| {}).unwrap();
+    assert_eq!((run.shard_points, run.ran, run.resumed), (4, 4, 0));
     let params = plan.parameter_paths();
     assert_eq!(in_memory.len(), 4);
+    let expected = results_csv(&params, &in_memory).unwrap();
     assert_eq!(
-        results_csv(&params, &in_memory).unwrap(),
-        results_csv(&params, &shard.rows).unwrap()
+        results_csv(&params, &dir.read_rows().unwrap()).unwrap(),
+        expected
+    );
+    // Two shards from the streamed points into one folder, the second resumed after its first
+    // point's row was there: the same rows again.
+    let shards = SweepDir::new(tmp.path().join("shards"));
+    let (a, b) = (Shard::new(0, 2).unwrap(), Shard::new(1, 2).unwrap());
+    let first = run_shard(&record, plan.stream(), a, &shards, false, |_, _| {}).unwrap();
+    assert_eq!((first.ran, first.resumed), (2, 0));
+    let row_of_1 = in_memory.iter().find(|r| r.index == 1).unwrap().clone();
+    shards.write_part(b, &[row_of_1]).unwrap();
+    let second = run_shard(&record, plan.stream(), b, &shards, true, |_, _| {}).unwrap();
+    assert_eq!((second.ran, second.resumed, second.shard_points), (1, 1, 2));
+    assert_eq!(
+        results_csv(&params, &shards.read_rows().unwrap()).unwrap(),
+        expected
     );
 }

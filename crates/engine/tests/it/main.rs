@@ -17,6 +17,7 @@ mod snapshot;
 mod stepper;
 mod surface;
 mod sweep_plan;
+mod sweep_stream;
 mod tir_files;
 mod tire_reference;
 mod vehicle;

@@ -1,5 +1,6 @@
 //! How a block's parameters combine into points (grid, zip, one at a time, Latin hypercube): each
-//! point as an assignment of values to parameters, the plan's size limit checked.
+//! point as an assignment of values to parameters, made when it is asked for, the plan's size
+//! limit checked.
 
 use super::super::draws::SplitMix64;
 use super::super::point::ParameterValue;
@@ -9,9 +10,67 @@ use super::{Block, Combine, Distribution, Form, MAX_POINTS, PlanError, SweepPlan
 /// One point before it is built: (parameter index in its block, value), per set parameter.
 pub(super) type Assignment = Vec<(usize, ParameterValue)>;
 
+/// A block's points as parameter assignments, each made when it is asked for: what is held is the
+/// parameters' value lists (a grid of 1000 by 1000 values holds 2000 values, not its 10^6
+/// points); a zip and a Latin hypercube hold one value per point and parameter, their columns.
+#[derive(Debug, Clone)]
+pub(super) struct Assignments {
+    lists: Vec<Vec<ParameterValue>>,
+    how: How,
+    len: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum How {
+    /// An odometer over the lists, the last digit turning fastest.
+    Grid,
+    /// Point k holds every list's k-th value (Zip and the Latin hypercube's columns).
+    Columns,
+    /// Each list alone, one after the other.
+    OneAtATime,
+}
+
+impl Assignments {
+    /// How many points the block has.
+    pub(super) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Point `k` (< [`Self::len`]) of the block.
+    pub(super) fn get(&self, k: usize) -> Assignment {
+        match self.how {
+            How::Grid => {
+                let mut a = vec![(0, ParameterValue::Number(0.0)); self.lists.len()];
+                let mut k = k;
+                for (j, l) in self.lists.iter().enumerate().rev() {
+                    a[j] = (j, l[k % l.len()].clone());
+                    k /= l.len();
+                }
+                a
+            }
+            How::Columns => self
+                .lists
+                .iter()
+                .enumerate()
+                .map(|(j, c)| (j, c[k].clone()))
+                .collect(),
+            How::OneAtATime => {
+                let mut k = k;
+                for (j, l) in self.lists.iter().enumerate() {
+                    if k < l.len() {
+                        return vec![(j, l[k].clone())];
+                    }
+                    k -= l.len();
+                }
+                unreachable!("a point beyond the block's {} points", self.len)
+            }
+        }
+    }
+}
+
 impl SweepPlan {
-    /// A block's points as parameter assignments, in order.
-    pub(super) fn assignments(&self, b: &Block) -> Result<Vec<Assignment>, PlanError> {
+    /// A block's points as parameter assignments, in order, made when asked for.
+    pub(super) fn assignments(&self, b: &Block) -> Result<Assignments, PlanError> {
         let ps = &b.parameters;
         let too_many = |n: usize| {
             self.err(
@@ -32,7 +91,7 @@ impl SweepPlan {
                 format!("a count of at most {MAX_POINTS} (the most points a plan may expand to)"),
             ));
         }
-        let out: Vec<Assignment> = match b.combine {
+        let out = match b.combine {
             Combine::Grid => {
                 let mut n = 1usize;
                 for p in ps {
@@ -41,18 +100,12 @@ impl SweepPlan {
                         .filter(|&n| n <= MAX_POINTS)
                         .ok_or_else(|| too_many(MAX_POINTS + 1))?;
                 }
-                let lists: Vec<Vec<ParameterValue>> = ps.iter().map(|p| p.form.values()).collect();
-                // An odometer: the last digit turns fastest.
-                (0..n)
-                    .map(|mut k| {
-                        let mut a = vec![(0, ParameterValue::Number(0.0)); lists.len()];
-                        for (j, l) in lists.iter().enumerate().rev() {
-                            a[j] = (j, l[k % l.len()].clone());
-                            k /= l.len();
-                        }
-                        a
-                    })
-                    .collect()
+                let lists = ps.iter().map(|p| p.form.values()).collect();
+                Assignments {
+                    lists,
+                    how: How::Grid,
+                    len: n,
+                }
             }
             Combine::Zip => {
                 let lists: Vec<Vec<ParameterValue>> = ps.iter().map(|p| p.form.values()).collect();
@@ -70,17 +123,22 @@ impl SweepPlan {
                         format!("{n} values, or combine: Grid"),
                     ));
                 }
-                transpose(&lists, n)
+                Assignments {
+                    lists,
+                    how: How::Columns,
+                    len: n,
+                }
             }
             Combine::OneAtATime => {
                 let n: usize = ps.iter().map(|p| p.form.count()).sum();
                 if n > MAX_POINTS {
                     return Err(too_many(n));
                 }
-                ps.iter()
-                    .enumerate()
-                    .flat_map(|(j, p)| p.form.values().into_iter().map(move |v| vec![(j, v)]))
-                    .collect()
+                Assignments {
+                    lists: ps.iter().map(|p| p.form.values()).collect(),
+                    how: How::OneAtATime,
+                    len: n,
+                }
             }
             Combine::LatinHypercube { points, seed } => {
                 if points == 0 || points > MAX_POINTS {
@@ -98,25 +156,15 @@ impl SweepPlan {
                     }
                     lists.push(latin_column(&p.form, points, seed, j as u64));
                 }
-                transpose(&lists, points)
+                Assignments {
+                    lists,
+                    how: How::Columns,
+                    len: points,
+                }
             }
         };
         Ok(out)
     }
-}
-
-/// The points of parameter columns taken row by row (Zip and the Latin hypercube): point k
-/// holds every column's k-th value, each tagged with its parameter's number.
-fn transpose(columns: &[Vec<ParameterValue>], points: usize) -> Vec<Assignment> {
-    (0..points)
-        .map(|k| {
-            columns
-                .iter()
-                .enumerate()
-                .map(|(j, c)| (j, c[k].clone()))
-                .collect()
-        })
-        .collect()
 }
 
 /// One parameter's column of a Latin hypercube: `points` values, one in each of its equally

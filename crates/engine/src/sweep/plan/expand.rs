@@ -1,5 +1,5 @@
-//! Expanding a plan into its points: each assignment set into the block's base scene, the scene
-//! validated, and the point's CSV values and hash.
+//! Expanding a plan into its points, one at a time: each assignment set into the block's base
+//! scene, the scene validated, and the point's CSV values and hash.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use super::super::paths::{self, SceneProblem};
 use super::super::point::{ParameterValue, SweepPoint, scene_hash};
-use super::combine::Assignment;
+use super::combine::{Assignment, Assignments};
 use super::{Block, Parameter, PlanError, SweepPlan};
 
 /// A value as the plan writes it.
@@ -54,87 +54,181 @@ fn cell(v: Option<&Value>) -> ParameterValue {
     }
 }
 
+/// A plan's points, each built (its scene set, validated and hashed) when the iterator is asked
+/// for it, so that what is held does not grow with the plan ([`SweepPlan::stream`]): the plan,
+/// the current block's value lists and the tire files already checked. After an error it ends.
+#[derive(Debug)]
+pub struct PointStream<'a> {
+    plan: &'a SweepPlan,
+    /// The next block to start.
+    next_block: usize,
+    /// The block being expanded: its number, its assignments, its base's cells and the next
+    /// assignment to build.
+    current: Option<(usize, Assignments, Vec<ParameterValue>, usize)>,
+    /// The next point's index (the points kept so far).
+    index: usize,
+    /// Each swept tire file's check, once.
+    tires: HashMap<String, Result<(), String>>,
+    ended: bool,
+}
+
+impl Iterator for PointStream<'_> {
+    type Item = Result<SweepPoint, PlanError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.ended {
+            let Some((bi, assignments, base_cells, k)) = &mut self.current else {
+                let Some(b) = self.plan.blocks.get(self.next_block) else {
+                    self.ended = true;
+                    break;
+                };
+                match self.plan.assignments(b) {
+                    Ok(a) => {
+                        let cells = self.plan.base_cells(b);
+                        self.current = Some((self.next_block, a, cells, 0));
+                    }
+                    Err(e) => {
+                        self.ended = true;
+                        return Some(Err(e));
+                    }
+                }
+                self.next_block += 1;
+                continue;
+            };
+            if *k == assignments.len() {
+                self.current = None;
+                continue;
+            }
+            let a = assignments.get(*k);
+            *k += 1;
+            let b = &self.plan.blocks[*bi];
+            match self
+                .plan
+                .build(b, base_cells, &a, self.index, &mut self.tires)
+            {
+                Ok(Some(point)) => {
+                    self.index += 1;
+                    return Some(Ok(point));
+                }
+                Ok(None) => {}
+                Err(e) => {
+                    self.ended = true;
+                    return Some(Err(e));
+                }
+            }
+        }
+        None
+    }
+}
+
 impl SweepPlan {
     /// Expands the plan deterministically: the same plan file gives the same points (index,
     /// values, scene, hash) on every machine. Each point's scene is validated like a scene
     /// file (`crate::scene` validation) and an invalid one is a PlanError naming the point
-    /// index, the parameter and the value.
+    /// index, the parameter and the value. All the points at once: [`SweepPlan::stream`] gives
+    /// the same points one at a time.
     pub fn points(&self) -> Result<Vec<SweepPoint>, PlanError> {
+        self.stream().collect()
+    }
+
+    /// The points of [`SweepPlan::points`], in the same order, each built when it is asked for:
+    /// a plan of 10^6 points need not hold 10^6 scenes. A point that cannot be built is the
+    /// last item, its error.
+    pub fn stream(&self) -> PointStream<'_> {
+        PointStream {
+            plan: self,
+            next_block: 0,
+            current: None,
+            index: 0,
+            tires: HashMap::new(),
+            ended: false,
+        }
+    }
+
+    /// Each column as the block's base has it.
+    fn base_cells(&self, b: &Block) -> Vec<ParameterValue> {
+        self.columns
+            .iter()
+            .map(|(w, _)| {
+                cell(
+                    paths::resolve(&b.tree, w)
+                        .ok()
+                        .and_then(|r| paths::get(&b.tree, &r)),
+                )
+            })
+            .collect()
+    }
+
+    /// The point of assignment `a` of block `b`, with this index; `None` when it is invalid and
+    /// the plan skips invalid points.
+    fn build(
+        &self,
+        b: &Block,
+        base_cells: &[ParameterValue],
+        a: &Assignment,
+        index: usize,
+        tires: &mut HashMap<String, Result<(), String>>,
+    ) -> Result<Option<SweepPoint>, PlanError> {
         let dir = self.path.parent().unwrap_or(Path::new(""));
-        let mut out = Vec::new();
-        let mut tires: HashMap<String, Result<(), String>> = HashMap::new();
-        for b in &self.blocks {
-            // Each column as the block's base has it.
-            let base_cells: Vec<ParameterValue> = self
-                .columns
-                .iter()
-                .map(|(w, _)| {
-                    cell(
-                        paths::resolve(&b.tree, w)
-                            .ok()
-                            .and_then(|r| paths::get(&b.tree, &r)),
-                    )
-                })
-                .collect();
-            for a in self.assignments(b)? {
-                let index = out.len();
-                let mut tree = b.tree.clone();
-                // The driveline's kind first: it resets the driveline's other fields.
-                let mut order: Vec<&(usize, ParameterValue)> = a.iter().collect();
-                order.sort_by_key(|(j, _)| !b.parameters[*j].resolved.is_driveline_kind());
-                for (j, v) in order {
-                    let p = &b.parameters[*j];
-                    set_value(&mut tree, p, v, dir).map_err(|e| {
-                        self.err(
-                            p.value_pos(v),
-                            &p.written,
-                            format!("point {index}: {} = {}: {e}", p.written, show(v)),
-                            String::new(),
-                        )
-                    })?;
-                }
-                let scene = match paths::to_valid_scene(&tree) {
-                    Ok(s) => s,
-                    Err(SceneProblem::Range { .. }) if self.skip_invalid => continue,
-                    Err(problem) => return Err(self.point_error(b, &a, index, problem)),
-                };
-                if let Some(f) = &scene.tire.file
-                    && scene.tire.file != b.base.tire.file
-                {
-                    let ok = tires.entry(f.clone()).or_insert_with(|| {
-                        scene
-                            .tire
-                            .coefficients()
-                            .map(|_| ())
-                            .map_err(|e| e.to_string())
-                    });
-                    if let Err(e) = ok {
-                        let (j, v) = a
-                            .iter()
-                            .find(|(j, _)| b.parameters[*j].resolved.0 == ["tire", "file"])
-                            .unwrap_or(&a[0]);
-                        let p = &b.parameters[*j];
-                        return Err(self.err(p.value_pos(v), &p.written, format!("point {index}: {} = {}: {e}", p.written, show(v)), "a readable MF-Tyre 5.x property file (.tir), relative to the plan file"));
-                    }
-                }
-                let mut values: Vec<(String, ParameterValue)> = self
-                    .columns
+        let mut tree = b.tree.clone();
+        // The driveline's kind first: it resets the driveline's other fields.
+        let mut order: Vec<&(usize, ParameterValue)> = a.iter().collect();
+        order.sort_by_key(|(j, _)| !b.parameters[*j].resolved.is_driveline_kind());
+        for (j, v) in order {
+            let p = &b.parameters[*j];
+            set_value(&mut tree, p, v, dir).map_err(|e| {
+                self.err(
+                    p.value_pos(v),
+                    &p.written,
+                    format!("point {index}: {} = {}: {e}", p.written, show(v)),
+                    String::new(),
+                )
+            })?;
+        }
+        let scene = match paths::to_valid_scene(&tree) {
+            Ok(s) => s,
+            Err(SceneProblem::Range { .. }) if self.skip_invalid => return Ok(None),
+            Err(problem) => return Err(self.point_error(b, a, index, problem)),
+        };
+        if let Some(f) = &scene.tire.file
+            && scene.tire.file != b.base.tire.file
+        {
+            let ok = tires.entry(f.clone()).or_insert_with(|| {
+                scene
+                    .tire
+                    .coefficients()
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            });
+            if let Err(e) = ok {
+                let (j, v) = a
                     .iter()
-                    .zip(&base_cells)
-                    .map(|((w, _), c)| (w.clone(), c.clone()))
-                    .collect();
-                for (j, v) in &a {
-                    values[b.parameters[*j].column].1 = v.clone();
-                }
-                out.push(SweepPoint {
-                    index,
-                    values,
-                    hash: scene_hash(&scene),
-                    scene,
-                });
+                    .find(|(j, _)| b.parameters[*j].resolved.0 == ["tire", "file"])
+                    .unwrap_or(&a[0]);
+                let p = &b.parameters[*j];
+                return Err(self.err(
+                    p.value_pos(v),
+                    &p.written,
+                    format!("point {index}: {} = {}: {e}", p.written, show(v)),
+                    "a readable MF-Tyre 5.x property file (.tir), relative to the plan file",
+                ));
             }
         }
-        Ok(out)
+        let mut values: Vec<(String, ParameterValue)> = self
+            .columns
+            .iter()
+            .zip(base_cells)
+            .map(|((w, _), c)| (w.clone(), c.clone()))
+            .collect();
+        for (j, v) in a {
+            values[b.parameters[*j].column].1 = v.clone();
+        }
+        Ok(Some(SweepPoint {
+            index,
+            values,
+            hash: scene_hash(&scene),
+            scene,
+        }))
     }
 
     /// The error for a point whose scene is not usable, at the parameter it is about.

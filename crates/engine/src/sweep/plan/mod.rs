@@ -12,6 +12,7 @@ mod expand;
 mod parse;
 mod values;
 
+pub use expand::PointStream;
 pub(super) use expand::show;
 pub use parse::{load_plan, parse_plan};
 
