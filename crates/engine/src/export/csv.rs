@@ -85,8 +85,8 @@ pub fn push_fixed(out: &mut String, x: f64, decimals: usize) {
 fn scaled(x: f64, decimals: usize) -> Option<u64> {
     let scale = *POW10.get(decimals)?;
     let p = x.abs() * scale;
-    // Below 2^52, so that the whole part and the fraction are exact (`!(p < ..)` is also NaN).
-    if !(p < 4.0e15) {
+    // Below 2^52, so that the whole part and the fraction are exact.
+    if p.is_nan() || p >= 4.0e15 {
         return None;
     }
     let whole = p.floor();

@@ -17,7 +17,14 @@ fn grid(forces: usize) -> SweepPlan {
 /// The most bytes this thread holds while walking the plan's stream to its end, each point
 /// dropped when the next is made, and how many points there were.
 fn streamed_peak(plan: &SweepPlan) -> (usize, usize) {
-    peak_bytes(|| plan.stream().map(|p| p.unwrap()).count())
+    peak_bytes(|| {
+        let mut n = 0;
+        for p in plan.stream() {
+            p.unwrap_or_else(|e| panic!("{e}"));
+            n += 1;
+        }
+        n
+    })
 }
 
 #[test]
