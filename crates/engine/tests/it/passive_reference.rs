@@ -129,6 +129,7 @@ fn the_suites_passive_step_steer_error_does_not_depend_on_which_maneuvers_run() 
             drivelines: vec![DrivelineKind::OpenDiff],
             surface: Some("dry".into()),
             out_dir: dir.path().to_path_buf(),
+            car: Default::default(),
         })
         .unwrap()
     };
