@@ -3,7 +3,7 @@
 //! ticks (`step_s`, 5 ms by default) holding the inputs, which is what `tvdsim run` does with a
 //! schedule that changes only at communication points: the same telemetry, bit for bit.
 
-use tvdsim_engine::scene::{Scene, validate_scene};
+use tvdsim_engine::scene::{MAX_ACTUATOR_FORCE_N, Scene, validate_scene};
 use tvdsim_engine::sim::{Actuators, CarSnapshot, Drive, StepCommand, StepError, Stepper};
 use tvdsim_engine::vehicle::{CORNER_NAMES, Car};
 
@@ -14,8 +14,8 @@ use super::variables::{
 };
 use super::{ModelError, StepDone};
 
-/// The inputs, in value-reference order (0..6).
-const INPUTS: [(&str, &str, &str); 6] = [
+/// The inputs, in value-reference order (0..8).
+const INPUTS: [(&str, &str, &str); 8] = [
     (
         "steer_deg",
         "deg",
@@ -46,12 +46,26 @@ const INPUTS: [(&str, &str, &str); 6] = [
         "N.m",
         "yaw-moment request for the allocator, positive turning left (actuator_mode 1)",
     ),
+    (
+        "actuator1_torque_command_nm",
+        "N.m",
+        "kinetic friction torque asked of actuator 1 (actuator_mode 3), carried as the press-on \
+         force of its law",
+    ),
+    (
+        "actuator2_torque_command_nm",
+        "N.m",
+        "kinetic friction torque asked of actuator 2 (actuator_mode 3), carried as the press-on \
+         force of its law",
+    ),
 ];
 /// The two mode parameters, after the inputs.
-const DRIVE_MODE: usize = 6;
-const ACTUATOR_MODE: usize = 7;
+const DRIVE_MODE: usize = 8;
+const ACTUATOR_MODE: usize = 9;
 /// The first of the scene's real parameters.
-const FIRST_PARAM: usize = 8;
+const FIRST_PARAM: usize = 10;
+/// The highest `actuator_mode`.
+const MAX_ACTUATOR_MODE: i32 = 3;
 
 /// The real outputs after the parameters, each read from the latest sample.
 fn real_outputs() -> Vec<(String, &'static str, String)> {
@@ -149,11 +163,11 @@ pub fn variables(scene: &Scene) -> Vec<Variable> {
             Causality::Parameter,
             "",
             "0: the actuator forces; 1: yaw_moment_nm through the allocator; 2: the scene's \
-             yaw-rate controller",
+             yaw-rate controller; 3: the actuator torque commands",
         )
         .of_kind(Kind::Integer)
         .start(0.0)
-        .range(0.0, 2.0),
+        .range(0.0, f64::from(MAX_ACTUATOR_MODE)),
     );
     let mut s = scene.clone();
     for p in params_of(&scene.driveline) {
@@ -194,7 +208,7 @@ pub struct VehicleModel {
     scene: Scene,
     vars: Vec<Variable>,
     params: Vec<&'static Param>,
-    inputs: [f64; 6],
+    inputs: [f64; 8],
     modes: [i32; 2],
     stepper: Option<Stepper>,
     /// Whether the stepper runs this run (false from instantiation or reset until initialized).
@@ -205,7 +219,7 @@ pub struct VehicleModel {
 /// A vehicle instance's saved state (`fmi2GetFMUstate`).
 pub struct VehicleState {
     snapshot: Option<CarSnapshot>,
-    inputs: [f64; 6],
+    inputs: [f64; 8],
     hub_torque_nm: [f64; 2],
 }
 
@@ -219,7 +233,7 @@ impl VehicleModel {
             scene,
             vars,
             params,
-            inputs: [0.0; 6],
+            inputs: [0.0; 8],
             modes: [0, 0],
             stepper: None,
             running: false,
@@ -284,7 +298,7 @@ impl VehicleModel {
         let name = &self.vars[vr].name;
         let (index, max) = match vr {
             DRIVE_MODE => (0, 1),
-            ACTUATOR_MODE => (1, 2),
+            ACTUATOR_MODE => (1, MAX_ACTUATOR_MODE),
             _ => unreachable!("the instance checks the kind"),
         };
         if started {
@@ -401,9 +415,9 @@ impl VehicleModel {
         self.running = false;
     }
 
-    fn command(&self) -> StepCommand {
+    fn command(&self) -> Result<StepCommand, ModelError> {
         let i = &self.inputs;
-        StepCommand {
+        Ok(StepCommand {
             steer_deg: i[0],
             drive: if self.modes[0] == 1 {
                 Drive::TorqueNm(i[2])
@@ -413,9 +427,38 @@ impl VehicleModel {
             actuators: match self.modes[1] {
                 1 => Actuators::YawMomentNm(i[5]),
                 2 => Actuators::YawControl,
+                3 => Actuators::ForcesN([
+                    self.force_for_torque(0, i[6])?,
+                    self.force_for_torque(1, i[7])?,
+                ]),
                 _ => Actuators::ForcesN([i[3], i[4]]),
             },
+        })
+    }
+
+    /// The press-on force that makes actuator `a` (index 0 or 1) slide with `torque_nm`: the
+    /// inverse of its Coulomb law `T = mu_k r_eff n F` (crates/driveline `FrictionLaw`). A stuck
+    /// element carries less, up to its static capacity, exactly as with a force command. A car
+    /// without that actuator takes the command as no force.
+    fn force_for_torque(&self, a: usize, torque_nm: f64) -> Result<f64, ModelError> {
+        let law = self
+            .stepper
+            .as_ref()
+            .and_then(|s| s.car().driveline.actuator(a))
+            .map(|f| f.law);
+        let Some(law) = law else {
+            return Ok(0.0);
+        };
+        let nm_per_n = law.kinetic_torque_nm(1.0);
+        let max_nm = law.kinetic_torque_nm(MAX_ACTUATOR_FORCE_N);
+        if !(0.0..=max_nm).contains(&torque_nm) {
+            return Err(ModelError::error(format!(
+                "actuator{}_torque_command_nm = {torque_nm} (allowed: 0 to {max_nm} N.m, the \
+                 actuator's kinetic torque at the largest press-on force {MAX_ACTUATOR_FORCE_N} N)",
+                a + 1
+            )));
         }
+        Ok(torque_nm / nm_per_n)
     }
 
     /// One communication step from `t_s` of `h_s`.
@@ -423,7 +466,7 @@ impl VehicleModel {
         let step_s = self.scene.step_s;
         let now = self.time_s();
         let ticks = ticks_of(t_s, h_s, now, step_s)?;
-        let command = self.command();
+        let command = self.command()?;
         let Some(stepper) = self.stepper.as_mut().filter(|_| self.running) else {
             return Err(ModelError::error("fmi2DoStep before initialization".into()));
         };

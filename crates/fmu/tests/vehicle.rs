@@ -188,3 +188,85 @@ fn a_saved_state_goes_on_the_same_way_each_time_it_is_restored() {
     }
     assert!(straight_on[2] > 5.0, "the car yaws: {straight_on:?}");
 }
+
+/// With `actuator_mode` 3 the car takes each actuator's kinetic torque and carries it as the
+/// press-on force of that actuator's law (`F = T / (mu_k r_eff n)`): the run with the torques
+/// of the scene's forces is the run with the forces, but for the last bit the law's division
+/// rounds. A torque beyond the law's largest is refused by name.
+#[test]
+fn actuator_torque_commands_drive_the_car_as_their_forces_do() {
+    let scene = scene(SCENE);
+    let law = build_car(&scene)
+        .unwrap()
+        .driveline
+        .actuator(0)
+        .unwrap()
+        .law;
+    let u = unpack(&FmuKind::Vehicle(Box::new(scene.clone())));
+    let by_force = Fmu::new(&u).unwrap();
+    let by_torque = Fmu::new(&u).unwrap();
+    assert_eq!(by_torque.set_int("actuator_mode", 3), OK);
+    assert_eq!(by_force.start(-scene.maneuver.launch_s), OK);
+    assert_eq!(by_torque.start(-scene.maneuver.launch_s), OK);
+    let dt = scene.step_s;
+    let end = ((scene.maneuver.launch_s + scene.duration_s) / dt).round() as u64;
+    let (mut tick, mut largest_force_n) = (0, 0.0_f64);
+    while tick < end {
+        let t = tick as f64 * dt - scene.maneuver.launch_s;
+        let c = maneuver_command(&scene.maneuver, t);
+        for f in [&by_force, &by_torque] {
+            assert_eq!(f.set("steer_deg", c.steer_deg), OK);
+            assert_eq!(f.set("target_speed_kmh", c.target_speed_kmh), OK);
+        }
+        for a in 0..2 {
+            let name = format!("actuator{}", a + 1);
+            let torque_nm = law.kinetic_torque_nm(c.actuator_n[a]);
+            assert_eq!(
+                by_force.set(&format!("{name}_force_n"), c.actuator_n[a]),
+                OK
+            );
+            assert_eq!(
+                by_torque.set(&format!("{name}_torque_command_nm"), torque_nm),
+                OK
+            );
+        }
+        let n = 2.min(end - tick);
+        assert_eq!(by_force.step(t, n as f64 * dt), OK);
+        assert_eq!(
+            by_torque.step(t, n as f64 * dt),
+            OK,
+            "{}",
+            by_torque.last_log()
+        );
+        tick += n;
+        let (want, got) = (
+            by_force.get("actuator1_applied_force_n"),
+            by_torque.get("actuator1_applied_force_n"),
+        );
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{got} vs {want}"
+        );
+        largest_force_n = largest_force_n.max(want);
+    }
+    assert!(
+        largest_force_n > 1000.0,
+        "the scene presses B1: {largest_force_n} N"
+    );
+    let (y_force, y_torque) = (by_force.get("y_m"), by_torque.get("y_m"));
+    assert!(y_force.abs() > 1.0, "the car turned: y = {y_force} m");
+    assert!((y_force - y_torque).abs() < 1e-6, "{y_force} vs {y_torque}");
+    // Beyond the law's torque at the largest force: refused, naming the input and the range.
+    let t = end as f64 * dt - scene.maneuver.launch_s;
+    let too_much_nm = law.kinetic_torque_nm(1e6);
+    assert_eq!(
+        by_torque.set("actuator2_torque_command_nm", too_much_nm),
+        OK
+    );
+    assert_ne!(by_torque.step(t, dt), OK);
+    assert!(
+        by_torque.last_log().contains("actuator2_torque_command_nm"),
+        "{}",
+        by_torque.last_log()
+    );
+}
