@@ -16,6 +16,7 @@ use tvdsim_engine::scene::{Scene, TireSpec, validate_scene};
 use tvdsim_engine::tire::TireModel;
 use tvdsim_engine::vehicle::Car;
 
+use super::actuator_torque::force_for_torque;
 use super::params::{Param, driveline_params_of};
 use super::ticks::ticks_of;
 use super::variables::{
@@ -23,8 +24,8 @@ use super::variables::{
 };
 use super::{ModelError, StepDone};
 
-/// The inputs, in value-reference order (0..7).
-const INPUTS: [(&str, &str, &str); 7] = [
+/// The inputs, in value-reference order (0..9).
+const INPUTS: [(&str, &str, &str); 9] = [
     ("input_torque_nm", "N.m", "drive torque at the propshaft"),
     (
         "w1_speed_radps",
@@ -46,12 +47,33 @@ const INPUTS: [(&str, &str, &str); 7] = [
         "N.m",
         "the road's torque on W2 (rear right), positive driving it forward (wheel_input 1)",
     ),
-    ("actuator1_force_n", "N", "press-on force of actuator 1"),
-    ("actuator2_force_n", "N", "press-on force of actuator 2"),
+    (
+        "actuator1_force_n",
+        "N",
+        "press-on force of actuator 1 (actuator_input 0)",
+    ),
+    (
+        "actuator2_force_n",
+        "N",
+        "press-on force of actuator 2 (actuator_input 0)",
+    ),
+    (
+        "actuator1_torque_command_nm",
+        "N.m",
+        "kinetic friction torque asked of actuator 1 (actuator_input 1), carried as the press-on \
+         force of its law",
+    ),
+    (
+        "actuator2_torque_command_nm",
+        "N.m",
+        "kinetic friction torque asked of actuator 2 (actuator_input 1), carried as the press-on \
+         force of its law",
+    ),
 ];
-const WHEEL_INPUT: usize = 7;
-const STEP_S: usize = 8;
-const FIRST_PARAM: usize = 9;
+const WHEEL_INPUT: usize = 9;
+const ACTUATOR_INPUT: usize = 10;
+const STEP_S: usize = 11;
+const FIRST_PARAM: usize = 12;
 /// Newton iterations a tick at most (two are the rule: the step is linear in the wheel torques
 /// while no friction element changes state).
 const MAX_NEWTON: usize = 12;
@@ -98,6 +120,18 @@ pub fn variables(spec: &DrivelineSpec) -> anyhow::Result<Vec<Variable>> {
             "",
             "0: the wheels follow w1/w2_speed_radps; 1: the wheels are driven by \
              w1/w2_tire_torque_nm",
+        )
+        .of_kind(Kind::Integer)
+        .start(0.0)
+        .range(0.0, 1.0),
+    );
+    v.push(
+        Variable::real(
+            "actuator_input",
+            Causality::Parameter,
+            "",
+            "0: the actuators take actuator1/2_force_n; 1: they take \
+             actuator1/2_torque_command_nm",
         )
         .of_kind(Kind::Integer)
         .start(0.0)
@@ -171,8 +205,10 @@ pub struct DrivelineModel {
     scene: Scene,
     vars: Vec<Variable>,
     params: Vec<&'static Param>,
-    inputs: [f64; 7],
+    inputs: [f64; 9],
     wheel_input: i32,
+    /// 0: the actuators take forces; 1: torques.
+    actuator_input: i32,
     driveline: Driveline,
     wheels: [ShaftId; 2],
     shown: Vec<usize>,
@@ -193,8 +229,9 @@ impl DrivelineModel {
             params: driveline_params_of(spec),
             packaged: scene.clone(),
             scene,
-            inputs: [0.0; 7],
+            inputs: [0.0; 9],
             wheel_input: 0,
+            actuator_input: 0,
             driveline,
             wheels,
             time_s: 0.0,
@@ -252,20 +289,32 @@ impl DrivelineModel {
         Ok(())
     }
 
-    /// Sets `wheel_input` (before the run starts).
+    /// Sets `wheel_input` or `actuator_input` (before the run starts).
     pub fn set_integer(&mut self, vr: usize, value: i32, started: bool) -> Result<(), ModelError> {
-        debug_assert_eq!(vr, WHEEL_INPUT);
+        let (name, allowed, slot) = match vr {
+            WHEEL_INPUT => (
+                "wheel_input",
+                "0 by speed, 1 by tire torque",
+                &mut self.wheel_input,
+            ),
+            ACTUATOR_INPUT => (
+                "actuator_input",
+                "0 by force, 1 by torque",
+                &mut self.actuator_input,
+            ),
+            _ => unreachable!("the instance checks the kind"),
+        };
         if started {
-            return Err(ModelError::error(
-                "wheel_input is a parameter: it is set before the run starts".into(),
-            ));
+            return Err(ModelError::error(format!(
+                "{name} is a parameter: it is set before the run starts"
+            )));
         }
         if !(0..=1).contains(&value) {
             return Err(ModelError::error(format!(
-                "wheel_input = {value} (allowed: 0 by speed, 1 by tire torque)"
+                "{name} = {value} (allowed: {allowed})"
             )));
         }
-        self.wheel_input = value;
+        *slot = value;
         Ok(())
     }
 
@@ -300,6 +349,9 @@ impl DrivelineModel {
         if vr == WHEEL_INPUT {
             return self.wheel_input;
         }
+        if vr == ACTUATOR_INPUT {
+            return self.actuator_input;
+        }
         let first_state = self.vars.len() - self.driveline.actuators.len();
         self.driveline
             .actuator(vr - first_state)
@@ -321,8 +373,9 @@ impl DrivelineModel {
     /// Back to the values after instantiation.
     pub fn reset(&mut self) {
         self.scene = self.packaged.clone();
-        self.inputs = [0.0; 7];
+        self.inputs = [0.0; 9];
         self.wheel_input = 0;
+        self.actuator_input = 0;
         self.time_s = self.start_s;
     }
 
@@ -331,17 +384,32 @@ impl DrivelineModel {
         let dt = self.scene.step_s;
         let ticks = ticks_of(t_s, h_s, self.time_s, dt)?;
         let start = self.wheels.map(|w| self.driveline.speed(w));
-        for a in 0..self.driveline.actuators.len() {
-            let f = self.inputs[5 + a];
-            if f < 0.0 {
-                return Err(ModelError::error(format!(
-                    "actuator{}_force_n = {f} (allowed: >= 0 N, a press-on force)",
-                    a + 1
-                )));
-            }
+        let mut forces_n = [0.0; 2];
+        for (a, force_n) in forces_n
+            .iter_mut()
+            .enumerate()
+            .take(self.driveline.actuators.len())
+        {
+            *force_n = if self.actuator_input == 1 {
+                let law = self.driveline.actuator(a).map(|f| f.law);
+                force_for_torque(law, a, self.inputs[7 + a])?
+            } else {
+                let f = self.inputs[5 + a];
+                if f < 0.0 {
+                    return Err(ModelError::error(format!(
+                        "actuator{}_force_n = {f} (allowed: >= 0 N, a press-on force)",
+                        a + 1
+                    )));
+                }
+                f
+            };
         }
-        for a in 0..self.driveline.actuators.len() {
-            self.driveline.set_actuator_force(a, self.inputs[5 + a]);
+        for (a, &force_n) in forces_n
+            .iter()
+            .enumerate()
+            .take(self.driveline.actuators.len())
+        {
+            self.driveline.set_actuator_force(a, force_n);
         }
         let mut loads = vec![LinearLoad::default(); self.driveline.network.shaft_count()];
         loads[self.driveline.drive.0] = LinearLoad::constant(self.inputs[0]);

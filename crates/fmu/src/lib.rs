@@ -19,6 +19,7 @@
 
 #![warn(missing_docs)]
 
+mod actuator_torque;
 mod description;
 mod driveline;
 pub mod ffi;

@@ -3,10 +3,11 @@
 //! ticks (`step_s`, 5 ms by default) holding the inputs, which is what `tvdsim run` does with a
 //! schedule that changes only at communication points: the same telemetry, bit for bit.
 
-use tvdsim_engine::scene::{MAX_ACTUATOR_FORCE_N, Scene, validate_scene};
+use tvdsim_engine::scene::{Scene, validate_scene};
 use tvdsim_engine::sim::{Actuators, CarSnapshot, Drive, StepCommand, StepError, Stepper};
 use tvdsim_engine::vehicle::{CORNER_NAMES, Car};
 
+use super::actuator_torque::force_for_torque;
 use super::params::{Param, params_of};
 use super::ticks::ticks_of;
 use super::variables::{
@@ -436,29 +437,15 @@ impl VehicleModel {
         })
     }
 
-    /// The press-on force that makes actuator `a` (index 0 or 1) slide with `torque_nm`: the
-    /// inverse of its Coulomb law `T = mu_k r_eff n F` (crates/driveline `FrictionLaw`). A stuck
-    /// element carries less, up to its static capacity, exactly as with a force command. A car
-    /// without that actuator takes the command as no force.
+    /// The press-on force that makes actuator `a` (index 0 or 1) slide with `torque_nm`
+    /// ([`force_for_torque`] with the car's law for it).
     fn force_for_torque(&self, a: usize, torque_nm: f64) -> Result<f64, ModelError> {
         let law = self
             .stepper
             .as_ref()
             .and_then(|s| s.car().driveline.actuator(a))
             .map(|f| f.law);
-        let Some(law) = law else {
-            return Ok(0.0);
-        };
-        let nm_per_n = law.kinetic_torque_nm(1.0);
-        let max_nm = law.kinetic_torque_nm(MAX_ACTUATOR_FORCE_N);
-        if !(0.0..=max_nm).contains(&torque_nm) {
-            return Err(ModelError::error(format!(
-                "actuator{}_torque_command_nm = {torque_nm} (allowed: 0 to {max_nm} N.m, the \
-                 actuator's kinetic torque at the largest press-on force {MAX_ACTUATOR_FORCE_N} N)",
-                a + 1
-            )));
-        }
-        Ok(torque_nm / nm_per_n)
+        force_for_torque(law, a, torque_nm)
     }
 
     /// One communication step from `t_s` of `h_s`.

@@ -134,3 +134,73 @@ fn the_driveline_driven_by_tire_torques_integrates_the_wheels() {
         "the open differential's even split: {t1} {t2}"
     );
 }
+
+/// With `actuator_input` 1 the driveline takes each actuator's kinetic torque, carried as the
+/// force of its law: the hub torques with the torques of a run's forces are those of the forces,
+/// but for the last bits the law's division rounds.
+#[test]
+fn actuator_torque_commands_load_the_driveline_as_their_forces_do() {
+    let (scene, ticks) = run_ticks("scenes/paper/actuation_ravtvd_5deg_b1.ron", 8.0);
+    let law = Stepper::new(&scene)
+        .unwrap()
+        .car()
+        .driveline
+        .actuator(0)
+        .unwrap()
+        .law;
+    let u = unpack(&FmuKind::Driveline(scene.driveline.clone()));
+    let (by_force, by_torque) = (Fmu::new(&u).unwrap(), Fmu::new(&u).unwrap());
+    assert_eq!(by_torque.set_int("actuator_input", 1), OK);
+    assert_eq!(by_force.start(0.0), OK);
+    assert_eq!(by_torque.start(0.0), OK);
+    let (mut worst_nm, mut largest_nm) = (0.0_f64, 0.0_f64);
+    for (k, tick) in ticks.iter().enumerate() {
+        let t = k as f64 * scene.step_s;
+        for f in [&by_force, &by_torque] {
+            assert_eq!(f.set("input_torque_nm", tick.drive_torque_nm), OK);
+            assert_eq!(f.set("w1_speed_radps", tick.end_speeds_radps[0]), OK);
+            assert_eq!(f.set("w2_speed_radps", tick.end_speeds_radps[1]), OK);
+        }
+        for a in 0..2 {
+            let name = format!("actuator{}", a + 1);
+            let torque_nm = law.kinetic_torque_nm(tick.force_n[a]);
+            assert_eq!(
+                by_force.set(&format!("{name}_force_n"), tick.force_n[a]),
+                OK
+            );
+            assert_eq!(
+                by_torque.set(&format!("{name}_torque_command_nm"), torque_nm),
+                OK
+            );
+        }
+        assert_eq!(by_force.step(t, scene.step_s), OK);
+        assert_eq!(
+            by_torque.step(t, scene.step_s),
+            OK,
+            "{}",
+            by_torque.last_log()
+        );
+        for w in ["w1_hub_torque_nm", "w2_hub_torque_nm"] {
+            let (want, got) = (by_force.get(w), by_torque.get(w));
+            worst_nm = worst_nm.max((got - want).abs());
+            largest_nm = largest_nm.max(want.abs());
+        }
+    }
+    assert!(
+        largest_nm > 100.0,
+        "the wheels carry torque: {largest_nm} N m"
+    );
+    assert!(worst_nm < 1e-9, "hub torques differ by {worst_nm} N m");
+    // A torque beyond what the law gives at the largest force is refused by name.
+    let t = ticks.len() as f64 * scene.step_s;
+    assert_eq!(
+        by_torque.set("actuator1_torque_command_nm", law.kinetic_torque_nm(1e6)),
+        OK
+    );
+    assert_ne!(by_torque.step(t, scene.step_s), OK);
+    assert!(
+        by_torque.last_log().contains("actuator1_torque_command_nm"),
+        "{}",
+        by_torque.last_log()
+    );
+}
