@@ -63,9 +63,12 @@ pub(crate) struct FmuArgs {
     /// scene's `driveline:` value such as `(kind: Rav-TVD, config: 2)`.
     #[arg(long)]
     pub(crate) driveline: Option<String>,
-    /// The FMU file to write (an existing one is replaced).
+    /// The FMU file to write (an existing file is refused unless --force).
     #[arg(short, long)]
     pub(crate) out: PathBuf,
+    /// Replace an existing FMU file at --out.
+    #[arg(long)]
+    pub(crate) force: bool,
     /// The FMU library to pack (default: $TVDSIM_FMU_LIBRARY, else the newer of
     /// libtvdsim_fmu.so beside this executable and deps/libtvdsim_fmu.so there, where
     /// `cargo build --release -p tvdsim-fmu` and `cargo test --workspace` put it).

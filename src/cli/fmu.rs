@@ -33,6 +33,13 @@ pub(super) fn run(args: &FmuArgs) -> Result<(), Exit> {
             ));
         }
     };
+    if args.out.exists() && !args.force {
+        return Err(Exit::Usage(format!(
+            "-o {}: exists already; tvdsim fmu does not write over a file unless told to \
+             (choose another name, or --force to replace it)",
+            args.out.display()
+        )));
+    }
     let library = library(args)?;
     write_fmu(&kind, &library, &args.out).map_err(|e| match e {
         PackError::Input(m) => Exit::Usage(m),

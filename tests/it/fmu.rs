@@ -142,3 +142,26 @@ fn a_missing_library_or_a_bad_driveline_is_exit_code_2() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn an_existing_fmu_file_is_kept_unless_force_is_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rav.fmu");
+    std::fs::write(&out, b"the user's own file").unwrap();
+    let args = ["fmu", "--driveline", "Rav-TVD", "-o", out.to_str().unwrap()];
+    let r = tvdsim(&args);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("exists already") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), b"the user's own file");
+    let r = tvdsim(&[&args[..], &["--force"]].concat());
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(
+        &std::fs::read(&out).unwrap()[..2],
+        b"PK",
+        "a zip replaced it"
+    );
+}

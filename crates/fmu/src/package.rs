@@ -119,15 +119,28 @@ fn entries(kind: &FmuKind, library: &[u8]) -> Result<Vec<(String, Vec<u8>)>, Pac
     match kind {
         FmuKind::Vehicle(scene) => {
             let mut scene = scene.as_ref().clone();
-            if let Some(tire) = &scene.tire.file {
-                let path = PathBuf::from(tire);
-                let bytes = std::fs::read(&path)
-                    .map_err(|e| PackError::Input(format!("tire file {}: {e}", path.display())))?;
-                let name = path
+            // Every tire file the scene reads (the shared one and each axle's own), beside
+            // scene.ron: the loader resolves a relative tire file against it. Two different
+            // files of one name are kept apart by their field.
+            let mut packed: Vec<(String, Vec<u8>)> = Vec::new();
+            for (field, file) in scene.tire.files_mut() {
+                let path = PathBuf::from(&*file);
+                let bytes = std::fs::read(&path).map_err(|e| {
+                    PackError::Input(format!("tire.{field} {}: {e}", path.display()))
+                })?;
+                let base = path
                     .file_name()
                     .map_or_else(|| "tire.tir".into(), |n| n.to_string_lossy().into_owned());
-                // Beside scene.ron: the loader resolves a relative tire file against it.
-                scene.tire.file = Some(name.clone());
+                let name = match packed.iter().find(|(n, _)| *n == base) {
+                    Some((_, b)) if *b != bytes => format!("{}_{base}", field.replace('.', "_")),
+                    _ => base,
+                };
+                if !packed.iter().any(|(n, _)| *n == name) {
+                    packed.push((name.clone(), bytes));
+                }
+                *file = name;
+            }
+            for (name, bytes) in packed {
                 files.push((format!("resources/{name}"), bytes));
             }
             files.push((

@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::path::Path;
+
 use common::{Fmu, OK, scene, unpack};
 use tvdsim_engine::scene::Scene;
 use tvdsim_engine::sim::{Sample, build_car, maneuver_command, run_to_end};
@@ -269,4 +271,55 @@ fn actuator_torque_commands_drive_the_car_as_their_forces_do() {
         "{}",
         by_torque.last_log()
     );
+}
+
+/// The FMU carries every tire file its scene reads: the shared one and each axle's own, two
+/// files of one name kept apart. Packed, the scene names them beside itself, and the FMU runs as
+/// the scene does with the files where they were.
+#[test]
+fn each_axle_s_tire_file_travels_in_the_fmu() {
+    let dir = tempfile::tempdir().unwrap();
+    let tir =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/tires/pac2002_205_60R15.tir");
+    let front = std::fs::read(&tir).unwrap();
+    let mut rear = front.clone();
+    rear.extend_from_slice(b"\n! the rear axle's copy\n");
+    for (sub, bytes) in [("a", &front), ("b", &rear)] {
+        std::fs::create_dir_all(dir.path().join(sub)).unwrap();
+        std::fs::write(dir.path().join(sub).join("t.tir"), bytes).unwrap();
+    }
+    let mut s = scene(SCENE);
+    s.tire.file = Some(dir.path().join("a/t.tir").display().to_string());
+    s.tire.rear.file = Some(dir.path().join("b/t.tir").display().to_string());
+    s.tire.rear.scaling.lmuy = Some(0.9);
+    let run = run_to_end(&s, build_car(&s).unwrap(), |_| {}, |_| {});
+    let by_tick: std::collections::HashMap<u64, &Sample> = run
+        .telemetry
+        .history
+        .iter()
+        .map(|x| (tick_of(&s, x.t_s), x))
+        .collect();
+    let u = unpack(&FmuKind::Vehicle(Box::new(s.clone())));
+    let res = u.dir.path().join("resources");
+    assert_eq!(std::fs::read(res.join("t.tir")).unwrap(), front);
+    assert_eq!(std::fs::read(res.join("rear_file_t.tir")).unwrap(), rear);
+    // The files it was made from are gone; the FMU reads its own.
+    std::fs::remove_dir_all(dir.path().join("a")).unwrap();
+    std::fs::remove_dir_all(dir.path().join("b")).unwrap();
+    let fmu = Fmu::new(&u).unwrap();
+    assert_eq!(fmu.start(-s.maneuver.launch_s), OK);
+    let mut compared = 0;
+    drive(&fmu, &s, 2, |tick| {
+        if let Some(x) = by_tick.get(&tick) {
+            for (name, want) in outputs(x) {
+                assert_eq!(
+                    fmu.get(name).to_bits(),
+                    want.to_bits(),
+                    "{name} at tick {tick}"
+                );
+            }
+            compared += 1;
+        }
+    });
+    assert!(compared > 100, "{compared} samples compared");
 }
