@@ -460,6 +460,41 @@ fn the_base_tire_file_resolves_against_the_base_scenes_folder() {
 }
 
 #[test]
+fn an_axle_s_own_swept_tire_file_resolves_against_the_plan_and_a_bad_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let tir = repo_root().join("assets/tires/pac2002_205_60R15.tir");
+    std::fs::copy(&tir, dir.path().join("rear.tir")).unwrap();
+    let plan_path = dir.path().join("p.sweep.ron");
+    std::fs::write(&plan_path, r#"Sweep(base: (), parameters: [(path: "tire.rear.file", values: ["rear.tir", "none.tir"])])"#).unwrap();
+    let e = load_plan(&plan_path).unwrap().points().unwrap_err();
+    assert_eq!(
+        (e.line, e.column, e.field.as_str()),
+        (1, 76, "tire.rear.file"),
+        "{e}"
+    );
+    assert!(
+        e.message
+            .starts_with("point 1: tire.rear.file = \"none.tir\": "),
+        "{e}"
+    );
+    std::fs::write(
+        &plan_path,
+        r#"Sweep(base: (), parameters: [(path: "tire.rear.file", values: ["rear.tir"])])"#,
+    )
+    .unwrap();
+    let points = load_plan(&plan_path).unwrap().points().unwrap();
+    let rear = points[0].scene.tire.rear.file.as_deref();
+    assert_eq!(
+        rear,
+        Some(dir.path().join("rear.tir").display().to_string().as_str())
+    );
+    assert_eq!(
+        points[0].scene.tire.file, None,
+        "the front keeps the built-in tire"
+    );
+}
+
+#[test]
 fn a_driveline_kind_can_be_swept_and_a_plan_text_for_a_number_is_refused() {
     let p = plan(
         r#"Sweep(base: "scenes/paper/rav_b1_no_steer.ron", parameters: [(path: "driveline.kind", values: ["SA", "OD", "Rav-TVD"])])"#,

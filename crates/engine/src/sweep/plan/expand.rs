@@ -10,6 +10,7 @@ use super::super::paths::{self, SceneProblem};
 use super::super::point::{ParameterValue, SweepPoint, scene_hash};
 use super::combine::{Assignment, Assignments};
 use super::{Block, Parameter, PlanError, SweepPlan};
+use crate::scene::TireSpec;
 
 /// A value as the plan writes it.
 pub(in crate::sweep) fn show(v: &ParameterValue) -> String {
@@ -19,8 +20,25 @@ pub(in crate::sweep) fn show(v: &ParameterValue) -> String {
     }
 }
 
-/// Sets a parameter's value in a scene tree: a relative tire file is taken relative to the plan's
-/// folder, like a tire file of an inline base.
+/// The scene fields that name a tire file: the shared one and each axle's own.
+const TIRE_FILE_FIELDS: [&[&str]; 3] = [
+    &["tire", "file"],
+    &["tire", "front", "file"],
+    &["tire", "rear", "file"],
+];
+
+/// Whether a parameter's resolved path is `field`.
+fn is_field(path: &[String], field: &[&str]) -> bool {
+    path.iter().map(String::as_str).eq(field.iter().copied())
+}
+
+/// Whether a parameter's resolved path names a tire file.
+fn is_tire_file(path: &[String]) -> bool {
+    TIRE_FILE_FIELDS.iter().any(|f| is_field(path, f))
+}
+
+/// Sets a parameter's value in a scene tree: a relative tire file (shared or an axle's own) is
+/// taken relative to the plan's folder, like a tire file of an inline base.
 pub(super) fn set_value(
     tree: &mut Value,
     p: &Parameter,
@@ -31,9 +49,7 @@ pub(super) fn set_value(
         ParameterValue::Number(x) => Value::Number(
             serde_json::Number::from_f64(*x).ok_or_else(|| format!("{x} is not finite"))?,
         ),
-        ParameterValue::Text(s)
-            if p.resolved.0 == ["tire", "file"] && Path::new(s).is_relative() =>
-        {
+        ParameterValue::Text(s) if is_tire_file(&p.resolved.0) && Path::new(s).is_relative() => {
             Value::String(dir.join(s).display().to_string())
         }
         ParameterValue::Text(s) => Value::String(s.clone()),
@@ -190,20 +206,28 @@ impl SweepPlan {
             Err(SceneProblem::Range { .. }) if self.skip_invalid => return Ok(None),
             Err(problem) => return Err(self.point_error(b, a, index, problem)),
         };
-        if let Some(f) = &scene.tire.file
-            && scene.tire.file != b.base.tire.file
-        {
+        // Each tire file the point names anew (shared or an axle's own) is read once, so a bad
+        // one is refused at its parameter before any run.
+        let named = [
+            (&scene.tire.file, &b.base.tire.file),
+            (&scene.tire.front.file, &b.base.tire.front.file),
+            (&scene.tire.rear.file, &b.base.tire.rear.file),
+        ];
+        for (field, (file, base_file)) in TIRE_FILE_FIELDS.iter().zip(named) {
+            let Some(f) = file.as_ref().filter(|_| file != base_file) else {
+                continue;
+            };
             let ok = tires.entry(f.clone()).or_insert_with(|| {
-                scene
-                    .tire
-                    .coefficients()
-                    .map(|_| ())
-                    .map_err(|e| e.to_string())
+                let spec = TireSpec {
+                    file: Some(f.clone()),
+                    ..TireSpec::default()
+                };
+                spec.coefficients().map(|_| ()).map_err(|e| e.to_string())
             });
             if let Err(e) = ok {
                 let (j, v) = a
                     .iter()
-                    .find(|(j, _)| b.parameters[*j].resolved.0 == ["tire", "file"])
+                    .find(|(j, _)| is_field(&b.parameters[*j].resolved.0, field))
                     .unwrap_or(&a[0]);
                 let p = &b.parameters[*j];
                 return Err(self.err(
